@@ -1,0 +1,90 @@
+"""Typed configuration of the learners: one SB3 on-policy model per drone.
+
+Keys are SB3's own argument names (``learning_rate``, ``n_steps``, ``ent_coef`` ...), so a
+YAML file maps to the ``A2C``/``PPO`` constructor with no translation table. Only the keys
+set in the YAML (or given a default here) are passed on.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+
+class NetArch(_Strict):
+    """Separate actor (``pi``) and critic (``vf``) hidden layers."""
+
+    pi: list[int] = Field(default_factory=lambda: [200, 100])
+    vf: list[int] = Field(default_factory=lambda: [200, 100])
+
+
+class PolicyKwargs(_Strict):
+    """The subset of SB3 ``policy_kwargs`` the config exposes."""
+
+    net_arch: NetArch = Field(default_factory=NetArch)
+    activation_fn: Literal["relu", "tanh"] = "relu"
+    """Hidden activation; the paper uses ReLU (SB3's default is Tanh)."""
+    ortho_init: bool = True
+
+
+class LearnerConfig(_Strict):
+    """How each drone learns. Defaults are the paper's Table I."""
+
+    algo: Literal["A2C", "PPO"] = "A2C"
+    """SB3 on-policy algorithm; A2C is the paper's (DA2C)."""
+    sharing: Literal["independent", "shared"] = "independent"
+    """``independent``: one model per drone (the paper). ``shared``: one model for all drones
+    (parameter sharing, a comparison)."""
+    reward_scale: float = Field(1.0, gt=0.0)
+    """Multiplies each drone's *training* reward; reported team returns stay in paper units."""
+    normalize_reward: bool = False
+    """Also normalise training rewards by a running return std (as SB3's VecNormalize)."""
+    learning_rate: float = Field(1e-4, gt=0.0)
+    n_steps: int = Field(32, ge=1)
+    gamma: float = Field(0.99, ge=0.0, le=1.0)
+    gae_lambda: float = Field(1.0, ge=0.0, le=1.0)
+    ent_coef: float = Field(0.001, ge=0.0)
+    vf_coef: float = Field(1.0, ge=0.0)
+    max_grad_norm: float = Field(0.5, gt=0.0)
+    normalize_advantage: bool = False
+    use_rms_prop: bool = True
+    """A2C only: RMSprop (SB3's default, as in the A3C paper) or Adam."""
+    rms_prop_eps: float = Field(1e-5, gt=0.0)
+    n_epochs: int = Field(10, ge=1)
+    """PPO only."""
+    batch_size: int = Field(64, ge=1)
+    """PPO only."""
+    clip_range: float = Field(0.2, gt=0.0)
+    """PPO only."""
+    policy_kwargs: PolicyKwargs = Field(default_factory=PolicyKwargs)
+
+    def sb3_kwargs(self) -> dict[str, Any]:
+        """Constructor keyword arguments for the chosen SB3 algorithm (policy_kwargs aside)."""
+        common = dict(
+            learning_rate=self.learning_rate,
+            n_steps=self.n_steps,
+            gamma=self.gamma,
+            gae_lambda=self.gae_lambda,
+            ent_coef=self.ent_coef,
+            vf_coef=self.vf_coef,
+            max_grad_norm=self.max_grad_norm,
+            normalize_advantage=self.normalize_advantage,
+        )
+        if self.algo == "A2C":
+            common.update(use_rms_prop=self.use_rms_prop, rms_prop_eps=self.rms_prop_eps)
+        else:
+            common.update(n_epochs=self.n_epochs, batch_size=self.batch_size, clip_range=self.clip_range)
+        return common
+
+
+class BaselinesConfig(_Strict):
+    """Parameters of the scripted policies (``agents.baselines``)."""
+
+    wall_margin_m: float = Field(1.0, ge=0.0)
+    """``wall_avoiding``: closer than this to a wall, the drone heads away from it (the
+    original used about 1 m)."""

@@ -1,0 +1,130 @@
+"""Typed, strict configuration of the search world.
+
+Every number the simulator uses is a field here, with its unit in its name. The defaults
+are the paper's (Yehoshua et al., Table I and section III) or, where the paper is silent,
+the authors' public simulator (see the docstring of each field). Unknown keys and
+out-of-range values are rejected when the config is built.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+FeatureName = Literal["paper", "time", "coverage"]
+StartPattern = Literal["corner", "random", "edge"]
+
+
+class _Strict(BaseModel):
+    """Base for config sections: unknown keys are errors, values are validated on assignment."""
+
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=False)
+
+
+class NoiseConfig(_Strict):
+    """Zero-mean Gaussian perturbations applied after every action (paper, section III-C)."""
+
+    direction_std_rad: float = Field(0.1, ge=0.0)
+    """Std of the direction of motion, radians. The paper says 0.1 with no unit; the
+    original simulator used degrees (negligible). Radians make the perturbation felt."""
+    speed_std_mps: float = Field(0.1, ge=0.0)
+    """Std of the speed of a move, m/s (nominal speed 1 m/s)."""
+    yaw_std_rad: float = Field(0.1, ge=0.0)
+    """Std of the camera yaw, radians, applied every step the drone is operative."""
+
+
+class CameraConfig(_Strict):
+    """The downward-looking camera's footprint: a circular sector centred on the yaw."""
+
+    fov_deg: float = Field(60.0, gt=0.0, le=360.0)
+    """Horizontal field of view of the RealSense R200, degrees."""
+    range_m: float = Field(10.0, gt=0.0)
+    """Detection range estimated from field experiments, metres."""
+    p_miss: float = Field(0.05, ge=0.0, le=1.0)
+    """Probability that a target inside the sector is missed on one step."""
+    range_noise_std_m: float = Field(0.3, ge=0.0)
+    """Std of the depth-inferred range used to estimate a detected target's position, m."""
+    bearing_noise_std_deg: float = Field(2.0, ge=0.0)
+    """Std of the bearing used to estimate a detected target's position, degrees."""
+
+
+class RewardConfig(_Strict):
+    """The paper's rewards (section IV-A), in the paper's units."""
+
+    target_found: float = Field(900.0, ge=0.0)
+    """Shared reward for each target the team newly detects."""
+    step_cost: float = Field(0.1, ge=0.0)
+    """Individual cost paid by each operative drone on every step."""
+    crash_penalty: float = Field(500.0, ge=0.0)
+    """Individual penalty for leaving the area (the drone is then inoperative)."""
+
+
+class ObservationConfig(_Strict):
+    """Which named features each drone observes; see ``envs.observation`` for the layout."""
+
+    features: list[FeatureName] = Field(default_factory=lambda: ["paper"], min_length=1)
+    """Feature groups, in order: ``paper``, ``time``, ``coverage``."""
+    coverage_cell_m: float = Field(5.0, gt=0.0)
+    """Side of one cell of the coverage memory grid, metres (60 x 45 m -> 12 x 9 cells)."""
+    wall_distance_cap_m: float = Field(10.0, gt=0.0)
+    """Wall distances are capped at this many metres and divided by it."""
+
+    @model_validator(mode="after")
+    def _unique_features(self) -> ObservationConfig:
+        if len(set(self.features)) != len(self.features):
+            raise ValueError(f"features must not repeat, got {self.features}")
+        return self
+
+
+class WorldConfig(_Strict):
+    """The search world: area, team, targets, dynamics, camera, rewards, observations."""
+
+    area_width_m: float = Field(60.0, gt=0.0)
+    """East-west extent of the KRI drone cage, metres."""
+    area_height_m: float = Field(45.0, gt=0.0)
+    """North-south extent of the cage, metres."""
+    dt_s: float = Field(1.0, gt=0.0)
+    """Duration of one step, seconds."""
+    max_steps: int = Field(900, ge=1)
+    """Episode limit in steps (battery life 900 s at 1 s per step)."""
+    n_drones: int = Field(3, ge=1)
+    """Team size."""
+    n_targets: int = Field(3, ge=1)
+    """Static targets, placed uniformly at random in the area every episode."""
+    start: StartPattern = "corner"
+    """Start pattern: ``corner`` (all drones together near the bottom-left corner, as the
+    paper), ``random`` (uniform inside the margin), ``edge`` (spread along the south edge)."""
+    start_margin_m: float = Field(3.0, ge=0.0)
+    """Distance of the start point from each wall, metres."""
+    speed_mps: float = Field(1.0, gt=0.0)
+    """Commanded speed of a move action, m/s."""
+    yaw_step_deg: float = Field(30.0, gt=0.0, lt=360.0)
+    """Camera rotation of one yaw action, degrees."""
+    noise: NoiseConfig = Field(default_factory=NoiseConfig)
+    camera: CameraConfig = Field(default_factory=CameraConfig)
+    reward: RewardConfig = Field(default_factory=RewardConfig)
+    observation: ObservationConfig = Field(default_factory=ObservationConfig)
+
+    @model_validator(mode="after")
+    def _area_fits_start(self) -> WorldConfig:
+        side = min(self.area_width_m, self.area_height_m)
+        if side <= 2 * self.start_margin_m:
+            raise ValueError(
+                f"the area ({self.area_width_m} x {self.area_height_m} m) must be larger than "
+                f"twice start_margin_m ({self.start_margin_m} m) on each side"
+            )
+        return self
+
+    @property
+    def grid_shape(self) -> tuple[int, int]:
+        """Coverage grid as (rows along y, columns along x)."""
+        cell = self.observation.coverage_cell_m
+        cols = max(1, round(self.area_width_m / cell))
+        rows = max(1, round(self.area_height_m / cell))
+        return rows, cols
+
+    def max_team_return(self, steps: int) -> float:
+        """Best possible team return if all targets are found in ``steps`` steps, no crash."""
+        r = self.reward
+        return self.n_targets * r.target_found - r.step_cost * self.n_drones * steps

@@ -1,0 +1,34 @@
+"""Typed configuration of a training run (how long, how many worlds, checkpoints)."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+
+class TrainConfig(BaseModel):
+    """How a run trains: budget, parallel worlds, checkpoints, threads."""
+
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+    n_worlds: int = Field(1, ge=1)
+    """Parallel worlds B stepped in lockstep (the paper used one)."""
+    total_episodes: int | None = Field(500, ge=1)
+    """Stop after this many finished episodes over all worlds (the paper: 500)."""
+    total_steps: int | None = Field(None, ge=1)
+    """Stop after this many joint steps of all worlds (world-steps = ticks x n_worlds)."""
+    time_budget_s: float | None = Field(None, gt=0.0)
+    """Stop after this much wall time."""
+    checkpoint_every_steps: int = Field(100_000, ge=1)
+    """World-steps between checkpoints."""
+    keep_checkpoints: int = Field(3, ge=1)
+    """How many recent checkpoints to keep."""
+    torch_threads: int = Field(1, ge=1)
+    """torch.set_num_threads: one is fastest for these small MLPs on 2 cores."""
+    final_eval_episodes: int = Field(100, ge=0)
+    """Episodes of the quick evaluation printed at the end of training."""
+
+    @model_validator(mode="after")
+    def _has_budget(self) -> TrainConfig:
+        if self.total_episodes is None and self.total_steps is None and self.time_budget_s is None:
+            raise ValueError("set at least one of total_episodes, total_steps, time_budget_s")
+        return self
