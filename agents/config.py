@@ -78,7 +78,9 @@ class LearnerConfig(_Strict):
         if self.algo == "A2C":
             common.update(use_rms_prop=self.use_rms_prop, rms_prop_eps=self.rms_prop_eps)
         else:
-            common.update(n_epochs=self.n_epochs, batch_size=self.batch_size, clip_range=self.clip_range)
+            common.update(
+                n_epochs=self.n_epochs, batch_size=self.batch_size, clip_range=self.clip_range
+            )
         return common
 
 

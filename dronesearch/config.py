@@ -51,7 +51,9 @@ class ExperimentConfig(BaseModel):
         return self.model_dump(mode="json")
 
 
-def load_config(path: str | Path | None = None, overrides: list[str] | None = None) -> ExperimentConfig:
+def load_config(
+    path: str | Path | None = None, overrides: list[str] | None = None
+) -> ExperimentConfig:
     """Read a YAML experiment config, apply ``key.path=value`` overrides and validate it."""
     data: dict[str, Any] = {}
     if path is not None:
@@ -73,7 +75,9 @@ def read_yaml(path: str | Path) -> dict[str, Any]:
     if data is None:
         return {}
     if not isinstance(data, dict):
-        raise ConfigError(f"{p}: the top level must be a mapping of sections, got {type(data).__name__}")
+        raise ConfigError(
+            f"{p}: the top level must be a mapping of sections, got {type(data).__name__}"
+        )
     return data
 
 

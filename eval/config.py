@@ -23,5 +23,5 @@ class EvalConfig(BaseModel):
     seed: int = 12345
     """Seed of the evaluation episodes (separate from the training seed)."""
     policies: list[PolicyName] = Field(
-        default_factory=lambda: ["learned", "random", "wall_avoiding", "sweep"]
+        default_factory=lambda: list[PolicyName](["learned", "random", "wall_avoiding", "sweep"])
     )
