@@ -63,7 +63,9 @@ class RewardConfig(_Strict):
 class ObservationConfig(_Strict):
     """Which named features each drone observes; see ``envs.observation`` for the layout."""
 
-    features: list[FeatureName] = Field(default_factory=lambda: ["paper"], min_length=1)
+    features: list[FeatureName] = Field(
+        default_factory=lambda: list[FeatureName](["paper"]), min_length=1
+    )
     """Feature groups, in order: ``paper``, ``time``, ``coverage``."""
     coverage_cell_m: float = Field(5.0, gt=0.0)
     """Side of one cell of the coverage memory grid, metres (60 x 45 m -> 12 x 9 cells)."""

@@ -178,14 +178,18 @@ class DroneVecEnv(VecEnv):
 
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
         """Attribute of the shared world, once per selected world."""
-        return [getattr(self.joint.world, attr_name)] * len(self._get_indices(indices))
+        return [getattr(self.joint.world, attr_name)] * len(list(self._get_indices(indices)))
 
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
         """Set an attribute of the shared world."""
         setattr(self.joint.world, attr_name, value)
 
     def env_method(
-        self, method_name: str, *method_args: Any, indices: VecEnvIndices = None, **method_kwargs: Any
+        self,
+        method_name: str,
+        *method_args: Any,
+        indices: VecEnvIndices = None,
+        **method_kwargs: Any,
     ) -> list[Any]:
         """Call a method of the shared world once per selected world."""
         method = getattr(self.joint.world, method_name)
@@ -194,5 +198,5 @@ class DroneVecEnv(VecEnv):
     def env_is_wrapped(
         self, wrapper_class: type[gym.Wrapper], indices: VecEnvIndices = None
     ) -> list[bool]:
-        """The worlds are not gymnasium envs, so never wrapped."""
-        return [False] * len(self._get_indices(indices))
+        """Return False for every world: the worlds are not gymnasium envs."""
+        return [False] * len(list(self._get_indices(indices)))
