@@ -1,0 +1,174 @@
+"""Team policies: one object that acts for all N drones of B worlds at once.
+
+The evaluation (``eval.episodes.play_episodes``) and the renderer only need "observations of
+every drone in, one action per drone out". A team is either learned (one SB3 policy per drone,
+or one shared policy) or scripted (one ``DronePolicy`` callable per drone, the baselines).
+
+Each drone still acts on its *own* observation only: a team is a convenience for batching,
+not a centralised controller.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+import torch
+from stable_baselines3 import A2C, PPO
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
+
+DronePolicy = Callable[[np.ndarray, np.ndarray], np.ndarray]
+"""One drone in every world: (obs (B, D), episode_start (B,)) -> actions (B,).
+
+The same signature as ``envs.vec_env.TeammatePolicy``, so a baseline can be a fixed teammate
+of learners during training."""
+
+ALGOS: dict[str, type[BaseAlgorithm]] = {"A2C": A2C, "PPO": PPO}
+
+
+@runtime_checkable
+class TeamPolicy(Protocol):
+    """Acts for every drone of a batch of worlds.
+
+    Optionally a team has ``reseed(key: int)``; ``play_episodes`` calls it at the start of each
+    chunk of episodes so that stochastic actions are reproducible and paired.
+    """
+
+    n_drones: int
+
+    def act(
+        self, obs: np.ndarray, episode_start: np.ndarray, deterministic: bool = True
+    ) -> np.ndarray:
+        """Actions (B, N) int64 for observations (B, N, D) float32."""
+        ...
+
+
+def _child_rng(seed: int, key: int) -> np.random.Generator:
+    """A generator determined by the policy's own seed and a key given by the caller."""
+    return np.random.Generator(np.random.PCG64(np.random.SeedSequence([seed, key])))
+
+
+class LearnedTeam:
+    """Per-drone SB3 policies acting greedily or by sampling.
+
+    :param policies: one ``BasePolicy`` (or SB3 model, whose ``.policy`` is used) per drone;
+        for a shared model pass the same policy N times (it then runs once per step on all
+        drones' observations stacked).
+    :param seed: seed of the numpy generator used for stochastic actions (so evaluations are
+        reproducible without touching torch's global RNG).
+    """
+
+    def __init__(self, policies: Sequence[BasePolicy | BaseAlgorithm], seed: int = 0) -> None:
+        if not policies:
+            raise ValueError("LearnedTeam needs at least one policy")
+        self.policies: list[BasePolicy] = [
+            p.policy if isinstance(p, BaseAlgorithm) else p for p in policies
+        ]
+        self.n_drones = len(self.policies)
+        self.seed = seed
+        self.rng = _child_rng(seed, 0)
+        groups: dict[int, list[int]] = {}
+        for i, p in enumerate(self.policies):
+            groups.setdefault(id(p), []).append(i)
+        self._groups = [(self.policies[idx[0]], idx) for idx in groups.values()]
+
+    @property
+    def obs_shape(self) -> tuple[int, ...]:
+        """Observation shape the policies were built for (checked against a config)."""
+        shape = self.policies[0].observation_space.shape
+        assert shape is not None
+        return tuple(shape)
+
+    def obs_shapes(self) -> list[tuple[int, ...]]:
+        """Observation shape of every drone's policy."""
+        return [tuple(p.observation_space.shape or ()) for p in self.policies]
+
+    def reseed(self, key: int) -> None:
+        """Restart the sampling generator from (seed, key)."""
+        self.rng = _child_rng(self.seed, key)
+
+    def act(
+        self, obs: np.ndarray, episode_start: np.ndarray, deterministic: bool = True
+    ) -> np.ndarray:
+        """Actions (B, N) of every drone; greedy (mode) or sampled from the policy."""
+        b, n = obs.shape[:2]
+        actions = np.zeros((b, n), dtype=np.int64)
+        for policy, idx in self._groups:
+            flat = obs[:, idx].reshape(b * len(idx), *obs.shape[2:])
+            out = self._group_actions(policy, flat, deterministic)
+            actions[:, idx] = out.reshape(b, len(idx))
+        return actions
+
+    def _group_actions(self, policy: BasePolicy, obs: np.ndarray, deterministic: bool) -> np.ndarray:
+        if not isinstance(policy, ActorCriticPolicy):
+            acts, _ = policy.predict(obs, deterministic=deterministic)
+            return np.asarray(acts, dtype=np.int64)
+        policy.set_training_mode(False)
+        with torch.no_grad():
+            tensor, _ = policy.obs_to_tensor(obs)
+            probs = policy.get_distribution(tensor).distribution.probs.cpu().numpy()
+        if deterministic:
+            return np.argmax(probs, axis=1).astype(np.int64)
+        # Inverse-CDF sampling with our own generator (one uniform per drone per world).
+        u = self.rng.random(probs.shape[0])[:, None]
+        cdf = np.cumsum(probs, axis=1)
+        return np.minimum((u > cdf).sum(axis=1), probs.shape[1] - 1).astype(np.int64)
+
+    @classmethod
+    def load(
+        cls, models_dir: Path, n_drones: int, algo: str = "A2C", seed: int = 0
+    ) -> LearnedTeam:
+        """Load ``models_dir/shared.zip`` (one model for all) or ``models_dir/drone_{i}.zip``.
+
+        Raises ``FileNotFoundError`` naming the missing files, ``ValueError`` for an unknown
+        algorithm.
+        """
+        if algo not in ALGOS:
+            raise ValueError(f"unknown algorithm {algo!r}; expected one of {sorted(ALGOS)}")
+        models_dir = Path(models_dir)
+        loader = ALGOS[algo]
+        shared = models_dir / "shared.zip"
+        if shared.is_file():
+            model = loader.load(shared, device="cpu")
+            return cls([model.policy] * n_drones, seed=seed)
+        paths = [models_dir / f"drone_{i}.zip" for i in range(n_drones)]
+        missing = [p.name for p in paths if not p.is_file()]
+        if missing:
+            found = sorted(p.name for p in models_dir.glob("*.zip")) if models_dir.is_dir() else []
+            raise FileNotFoundError(
+                f"{models_dir}: no shared.zip and missing {', '.join(missing)} for a team of "
+                f"{n_drones} drones (found: {', '.join(found) or 'no models'})"
+            )
+        return cls([loader.load(p, device="cpu").policy for p in paths], seed=seed)
+
+
+class ScriptedTeam:
+    """A team of per-drone callables (the baselines), each given its own drone's observation.
+
+    :param policies: one ``DronePolicy`` per drone; one with a ``reseed(key)`` method gets it
+        called by ``reseed``.
+    """
+
+    def __init__(self, policies: Sequence[DronePolicy]) -> None:
+        if not policies:
+            raise ValueError("ScriptedTeam needs at least one policy")
+        self.policies = list(policies)
+        self.n_drones = len(self.policies)
+
+    def reseed(self, key: int) -> None:
+        """Pass a reseed key on to every drone policy that has a generator."""
+        for p in self.policies:
+            reseed: Any = getattr(p, "reseed", None)
+            if callable(reseed):
+                reseed(key)
+
+    def act(
+        self, obs: np.ndarray, episode_start: np.ndarray, deterministic: bool = True
+    ) -> np.ndarray:
+        """Actions (B, N): drone i's policy on ``obs[:, i]``; ``deterministic`` is ignored
+        (the baselines are random or scripted by nature)."""
+        cols = [np.asarray(p(obs[:, i], episode_start)) for i, p in enumerate(self.policies)]
+        return np.stack(cols, axis=1).astype(np.int64)
