@@ -18,6 +18,7 @@ import numpy as np
 import torch
 from stable_baselines3 import A2C, PPO
 from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.distributions import CategoricalDistribution
 from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
 
 DronePolicy = Callable[[np.ndarray, np.ndarray], np.ndarray]
@@ -102,25 +103,29 @@ class LearnedTeam:
             actions[:, idx] = out.reshape(b, len(idx))
         return actions
 
-    def _group_actions(self, policy: BasePolicy, obs: np.ndarray, deterministic: bool) -> np.ndarray:
+    def _group_actions(
+        self, policy: BasePolicy, obs: np.ndarray, deterministic: bool
+    ) -> np.ndarray:
         if not isinstance(policy, ActorCriticPolicy):
             acts, _ = policy.predict(obs, deterministic=deterministic)
             return np.asarray(acts, dtype=np.int64)
         policy.set_training_mode(False)
         with torch.no_grad():
             tensor, _ = policy.obs_to_tensor(obs)
-            probs = policy.get_distribution(tensor).distribution.probs.cpu().numpy()
+            dist = policy.get_distribution(tensor)
+            if not isinstance(dist, CategoricalDistribution):
+                acts, _ = policy.predict(obs, deterministic=deterministic)
+                return np.asarray(acts, dtype=np.int64)
+            probs = dist.distribution.probs.cpu().numpy()
         if deterministic:
             return np.argmax(probs, axis=1).astype(np.int64)
         # Inverse-CDF sampling with our own generator (one uniform per drone per world).
-        u = self.rng.random(probs.shape[0])[:, None]
+        u = self.rng.random(size=(probs.shape[0], 1))
         cdf = np.cumsum(probs, axis=1)
         return np.minimum((u > cdf).sum(axis=1), probs.shape[1] - 1).astype(np.int64)
 
     @classmethod
-    def load(
-        cls, models_dir: Path, n_drones: int, algo: str = "A2C", seed: int = 0
-    ) -> LearnedTeam:
+    def load(cls, models_dir: Path, n_drones: int, algo: str = "A2C", seed: int = 0) -> LearnedTeam:
         """Load ``models_dir/shared.zip`` (one model for all) or ``models_dir/drone_{i}.zip``.
 
         Raises ``FileNotFoundError`` naming the missing files, ``ValueError`` for an unknown
@@ -168,7 +173,9 @@ class ScriptedTeam:
     def act(
         self, obs: np.ndarray, episode_start: np.ndarray, deterministic: bool = True
     ) -> np.ndarray:
-        """Actions (B, N): drone i's policy on ``obs[:, i]``; ``deterministic`` is ignored
-        (the baselines are random or scripted by nature)."""
+        """Actions (B, N): drone i's policy on ``obs[:, i]``.
+
+        ``deterministic`` is ignored: the baselines are random or scripted by nature.
+        """
         cols = [np.asarray(p(obs[:, i], episode_start)) for i, p in enumerate(self.policies)]
         return np.stack(cols, axis=1).astype(np.int64)

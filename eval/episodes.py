@@ -65,7 +65,9 @@ def _play_chunk(
     seed: int,
     deterministic: bool,
 ) -> dict[str, np.ndarray]:
-    sim = BatchedSearchWorld(cfg, n_worlds=n_worlds, seed=seed, autoreset=False, track_coverage=True)
+    sim = BatchedSearchWorld(
+        cfg, n_worlds=n_worlds, seed=seed, autoreset=False, track_coverage=True
+    )
     reseed = getattr(team, "reseed", None)
     if callable(reseed):
         reseed(seed)
