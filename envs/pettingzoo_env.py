@@ -1,0 +1,256 @@
+"""PettingZoo face of the search world: ``drone_search_v0``, one world, every drone an agent.
+
+| Import             | ``from envs.pettingzoo_env import parallel_env``        |
+|--------------------|---------------------------------------------------------|
+| Actions            | Discrete(6)                                             |
+| Parallel API       | Yes (``env()`` gives the AEC form)                      |
+| Agents             | ``agents = ["drone_0", "drone_1", "drone_2"]`` (N = 3)  |
+| Action shape       | ()                                                      |
+| Observation shape  | (12,) with the default ``paper`` features               |
+| Observation values | Box, float32, bounds per index (see the class docstring)|
+
+Each drone observes ``[own_position, motion_direction, speed, camera_yaw, wall_distances,
+found_fraction]`` (plus ``battery_left`` and its own coverage memory if configured).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import AECEnv, ParallelEnv
+from pettingzoo.utils import parallel_to_aec
+
+from envs.config import WorldConfig
+from envs.core import N_ACTIONS, BatchedSearchWorld
+from envs.faces import RENDER_FPS, RENDER_MODES, check_action, resolve_world_config, team_stats
+from envs.render import HumanViewer, render_world, status_line
+
+
+class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
+    """A team of drones searches a rectangular area for static targets (PettingZoo, parallel).
+
+    ## Description
+    The multi-target search of Yehoshua et al. (DA2C): N drones fly over a 60 m x 45 m area
+    and look for T static targets with a downward camera whose footprint is a 60 degree,
+    10 m sector around its yaw. The team is rewarded for every target it finds; a drone that
+    leaves the area crashes. Each drone sees only itself and the team's progress. One
+    ``envs.core.BatchedSearchWorld`` with ``n_worlds=1`` and ``autoreset=False`` runs it.
+
+    ## Action Space
+    `Discrete(6)` per drone:
+
+    | action | name      | effect                                                 |
+    |--------|-----------|--------------------------------------------------------|
+    | 0      | north     | move north at 1 m/s for one step                       |
+    | 1      | east      | move east                                              |
+    | 2      | south     | move south                                             |
+    | 3      | west      | move west                                              |
+    | 4      | yaw_left  | hover and turn the camera +30 degrees (counterclockwise)|
+    | 5      | yaw_right | hover and turn the camera -30 degrees (clockwise)      |
+
+    Direction, speed and yaw get zero-mean Gaussian noise (std 0.1 rad, 0.1 m/s, 0.1 rad).
+
+    ## Observation Space
+    `Box(low, high, (12,), float32)` per drone with the default ``features: [paper]``:
+
+    | index | name           | min  | max | meaning                                     |
+    |-------|----------------|------|-----|---------------------------------------------|
+    | 0     | x              | 0.0  | 1.0 | east position / area width                  |
+    | 1     | y              | 0.0  | 1.0 | north position / area height                |
+    | 2     | motion_cos     | -1.0 | 1.0 | cos of the direction of motion (0 = east)   |
+    | 3     | motion_sin     | -1.0 | 1.0 | sin of the direction of motion              |
+    | 4     | speed          | 0.0  | 2.0 | speed / commanded speed (0 while hovering)  |
+    | 5     | yaw_cos        | -1.0 | 1.0 | cos of the camera yaw                       |
+    | 6     | yaw_sin        | -1.0 | 1.0 | sin of the camera yaw                       |
+    | 7     | wall_west      | 0.0  | 1.0 | distance to the west wall, capped, / cap    |
+    | 8     | wall_east      | 0.0  | 1.0 | distance to the east wall, capped, / cap    |
+    | 9     | wall_south     | 0.0  | 1.0 | distance to the south wall, capped, / cap   |
+    | 10    | wall_north     | 0.0  | 1.0 | distance to the north wall, capped, / cap   |
+    | 11    | found_fraction | 0.0  | 1.0 | targets the team has found / targets        |
+
+    The ``time`` feature adds ``battery_left`` in [0, 1]; ``coverage`` adds the drone's own
+    swept-cell grid (rows x cols values in {0, 1}). ``envs.observation.observation_layout``
+    lists every index of any configuration.
+
+    ## Rewards
+    Each drone gets the shared reward, +900 for each target the team newly detects, plus its
+    individual reward: -0.1 per step while operative and -500 on the step it crashes. A
+    crashed drone gets nothing afterwards. The paper's team return (900 per target minus 0.1
+    per operative drone-step minus 500 per crash) is in the infos at the episode's end.
+
+    ## Starting State
+    Targets are placed uniformly at random in the area. The drones start together about 3 m
+    from the south and west walls, hovering, with the camera facing along the diagonal into
+    the area (``start: random`` or ``edge`` change this).
+
+    ## Episode End
+    For one drone:
+    1. Termination: it leaves the area (crash). It leaves ``agents`` for good.
+    2. Termination: the team has found every target.
+    3. Termination: every drone has crashed.
+    4. Truncation: the episode reaches ``max_steps`` (900) steps.
+
+    When the episode ends, every drone still flying gets ``infos[agent]["team"]``: the team's
+    ``team_return``, ``targets_found``, ``success``, ``steps``, ``crashes``,
+    ``area_covered`` (NaN unless coverage is tracked) and ``localisation_error_m``, and
+    ``infos[agent]["drone_return"]``. ``agents`` is then empty until ``reset``.
+
+    ## Arguments
+    ```python
+    from envs.pettingzoo_env import parallel_env
+    env = parallel_env(config=None, render_mode=None, show_coverage=False, **overrides)
+    ```
+    * ``config``: an ``envs.config.WorldConfig`` or a dict of its fields (default: paper).
+    * ``render_mode``: ``"rgb_array"`` (``render()`` returns a frame) or ``"human"``.
+    * ``show_coverage``: track and shade the team's swept cells in rendered frames.
+    * ``scale_px_per_m``: drawing scale of rendered frames (None: 480 px on the long side).
+    * ``**overrides``: world fields, e.g. ``n_drones=2, camera={"fov_deg": 90}``.
+
+    ## Version History
+    * v0: initial version (paper's world, ``paper``/``time``/``coverage`` features).
+    """
+
+    metadata: dict[str, Any] = {  # noqa: RUF012 (PettingZoo's convention: a class attribute)
+        "name": "drone_search_v0",
+        "render_modes": RENDER_MODES,
+        "render_fps": RENDER_FPS,
+        "is_parallelizable": True,
+    }
+
+    def __init__(
+        self,
+        config: WorldConfig | Mapping[str, Any] | None = None,
+        render_mode: str | None = None,
+        show_coverage: bool = False,
+        scale_px_per_m: float | None = None,
+        **overrides: Any,
+    ) -> None:
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise ValueError(
+                f"render_mode must be one of {RENDER_MODES} or None, got {render_mode!r}"
+            )
+        self.cfg = resolve_world_config(config, overrides)
+        self.render_mode = render_mode
+        self.show_coverage = show_coverage
+        self.scale_px_per_m = scale_px_per_m
+        self.world = BatchedSearchWorld(
+            self.cfg, n_worlds=1, seed=None, autoreset=False, track_coverage=show_coverage
+        )
+        self.possible_agents = [f"drone_{i}" for i in range(self.cfg.n_drones)]
+        self.agents = list(self.possible_agents)
+        self._index = {agent: i for i, agent in enumerate(self.possible_agents)}
+        low, high = self.world.obs_low, self.world.obs_high
+        self.observation_spaces = {
+            a: spaces.Box(low, high, dtype=np.float32) for a in self.possible_agents
+        }
+        self.action_spaces = {a: spaces.Discrete(N_ACTIONS) for a in self.possible_agents}
+        self._viewer: HumanViewer | None = None
+
+    def observation_space(self, agent: str) -> spaces.Box:
+        """The (cached) observation space of one drone."""
+        return self.observation_spaces[agent]
+
+    def action_space(self, agent: str) -> spaces.Discrete:
+        """The (cached) action space of one drone."""
+        return self.action_spaces[agent]
+
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, Any]]]:
+        """Start an episode; a seed reseeds the world (and the action spaces' samplers)."""
+        obs = self.world.reset(seed=seed)[0]
+        if seed is not None:
+            for i, agent in enumerate(self.possible_agents):
+                self.action_spaces[agent].seed(seed + i)
+        self.agents = list(self.possible_agents)
+        if self.render_mode == "human":
+            self.render()
+        return {a: obs[i].copy() for a, i in self._index.items()}, {a: {} for a in self.agents}
+
+    def step(
+        self, actions: Mapping[str, Any]
+    ) -> tuple[
+        dict[str, np.ndarray],
+        dict[str, float],
+        dict[str, bool],
+        dict[str, bool],
+        dict[str, dict[str, Any]],
+    ]:
+        """Advance every flying drone by one step; ``actions`` holds one per agent in ``agents``.
+
+        Actions for drones that have crashed are ignored (as the world does).
+
+        :raises ValueError: a flying drone has no action, an action names an unknown agent, or
+            an action is out of range, not an integer or NaN.
+        """
+        live = self.agents
+        if not live:
+            raise ValueError("the episode has ended (no agents left); call reset() first")
+        missing = [a for a in live if a not in actions]
+        unknown = [a for a in actions if a not in self._index]
+        if missing or unknown:
+            raise ValueError(
+                f"actions must be given for every agent in play {live}; "
+                f"missing {missing}, unknown {unknown}"
+            )
+        joint = np.zeros((1, self.cfg.n_drones), dtype=np.int64)
+        for agent in live:
+            joint[0, self._index[agent]] = check_action(agent, actions[agent])
+        res = self.world.step(joint)
+
+        idx = [self._index[a] for a in live]
+        ended = bool(res.done[0])
+        obs = {a: res.final_obs[0, i].copy() for a, i in zip(live, idx, strict=True)}
+        rewards = {a: float(res.rewards[0, i]) for a, i in zip(live, idx, strict=True)}
+        crashed = {a: bool(res.crashed[0, i]) for a, i in zip(live, idx, strict=True)}
+        terminated = {a: crashed[a] or bool(res.terminated[0]) for a in live}
+        truncated = {a: bool(res.truncated[0]) and not crashed[a] for a in live}
+        infos: dict[str, dict[str, Any]] = {a: {} for a in live}
+        for a in live:
+            if crashed[a]:
+                infos[a]["crashed"] = True
+        if ended:
+            stats = team_stats(res.episodes)
+            for a, i in zip(live, idx, strict=True):
+                infos[a]["team"] = dict(stats)
+                infos[a]["drone_return"] = float(res.episodes["drone_returns"][0, i])
+        self.agents = [a for a in live if not (terminated[a] or truncated[a])]
+        if self.render_mode == "human":
+            self.render()
+        return obs, rewards, terminated, truncated, infos
+
+    def render(self) -> np.ndarray | None:
+        """A frame (``rgb_array``), a window update (``human``), or None without a mode."""
+        if self.render_mode is None:
+            return None
+        frame = render_world(
+            self.world, 0, self.scale_px_per_m, self.show_coverage, status_line(self.world)
+        )
+        if self.render_mode == "rgb_array":
+            return frame
+        if self._viewer is None:
+            self._viewer = HumanViewer(self.metadata["render_fps"], self.metadata["name"])
+        self._viewer.show(frame)
+        return None
+
+    def close(self) -> None:
+        """Close the human-mode window, if any."""
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None
+
+
+def parallel_env(**kwargs: Any) -> DroneSearchParallelEnv:
+    """The parallel env, as PettingZoo's own ``parallel_env`` functions."""
+    return DroneSearchParallelEnv(**kwargs)
+
+
+def env(**kwargs: Any) -> AECEnv[str, np.ndarray, int | None]:
+    """The AEC form (``pettingzoo.utils.parallel_to_aec`` of the parallel env)."""
+    return parallel_to_aec(parallel_env(**kwargs))
+
+
+raw_env = DroneSearchParallelEnv

@@ -1,0 +1,304 @@
+"""Frames of the search world in the paper's legend, the ``human`` viewer and video files.
+
+Legend (as the figures of Yehoshua et al.): a flying drone is a green cross, an inoperative
+one a black square; its camera footprint is a semi-transparent yellow sector (field of view
+and range around the yaw); a blue arrow shows its direction and speed of motion; targets are
+blue circles until the team detects them, then red; the area boundary is a black frame. An
+optional overlay shades the cells the team's cameras have swept, and an optional text line
+under the area shows the step, targets found and team return. North is up.
+
+Frames are drawn with Pillow (about a millisecond each at the default scale), so recording
+an episode costs little next to stepping it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from PIL import Image, ImageDraw, ImageFont
+
+if TYPE_CHECKING:
+    from envs.config import WorldConfig
+    from envs.core import BatchedSearchWorld
+
+FIT_PX = 480
+"""With no explicit scale, the longer side of the area is drawn this many pixels long (the
+paper's 60 x 45 m area at 8 px/m)."""
+
+# Colours of the legend (RGB). Tests look for these exact values, so keep them pure.
+WHITE = (255, 255, 255)
+BLACK = (0, 0, 0)
+GREEN = (0, 170, 0)
+BLUE = (0, 70, 255)
+RED = (230, 0, 0)
+YELLOW_RGBA = (255, 215, 0, 110)
+COVERAGE_RGBA = (120, 120, 120, 60)
+ARROW = (30, 90, 230)
+
+_PAD_PX = 12
+_NON_INTERACTIVE = {"agg", "pdf", "ps", "svg", "pgf", "cairo", "template"}
+
+JointPolicy = Callable[[np.ndarray, np.ndarray], np.ndarray]
+"""A policy for the whole team: (obs (B, N, D), episode_start (B,)) -> actions (B, N)."""
+
+
+def status_line(world: BatchedSearchWorld, index: int = 0) -> str:
+    """The default caption: step, targets found and team return of one world."""
+    found = int(world.found[index].sum())
+    return (
+        f"step {int(world.t[index])}/{world.cfg.max_steps}   "
+        f"targets {found}/{world.n_targets}   team return {float(world.team_return[index]):.1f}"
+    )
+
+
+def _font(size_px: int) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
+    try:
+        return ImageFont.load_default(size=size_px)
+    except (TypeError, OSError):  # Pillow built without FreeType: fixed bitmap font
+        return ImageFont.load_default()
+
+
+def render_world(
+    world: BatchedSearchWorld,
+    index: int = 0,
+    scale_px_per_m: float | None = None,
+    show_coverage: bool = False,
+    caption: str | None = None,
+) -> np.ndarray:
+    """Draw world ``index`` of a batched world as an RGB image, north up.
+
+    :param world: the batched world (any ``n_worlds``; only world ``index`` is drawn).
+    :param index: which world to draw.
+    :param scale_px_per_m: pixels per metre of the area; None fits the longer side of the
+        area to ``FIT_PX`` pixels.
+    :param show_coverage: shade the cells swept by any drone's camera this episode; needs a
+        world built with coverage memory (``track_coverage=True`` or the ``coverage`` feature).
+    :param caption: a text line drawn under the area (e.g. ``status_line(world)``), or None.
+    :returns: (H, W, 3) uint8 array.
+    """
+    cfg = world.cfg
+    if scale_px_per_m is None:
+        scale_px_per_m = FIT_PX / max(cfg.area_width_m, cfg.area_height_m)
+    if not scale_px_per_m > 0:
+        raise ValueError(f"scale_px_per_m must be > 0, got {scale_px_per_m}")
+    if not 0 <= index < world.n_worlds:
+        raise ValueError(f"index must be in [0, {world.n_worlds - 1}], got {index}")
+    s = float(scale_px_per_m)
+    area_w, area_h = cfg.area_width_m * s, cfg.area_height_m * s
+    unit = max(area_w, area_h) / 100  # marker sizes follow the frame, not the metres
+    font_px = max(8, min(16, round(3 * unit)))
+    text_h = font_px + 8 if caption is not None else 0
+    width = math.ceil(area_w) + 2 * _PAD_PX
+    height = math.ceil(area_h) + 2 * _PAD_PX + text_h
+
+    def px(x: float, y: float) -> tuple[float, float]:
+        return _PAD_PX + x * s, _PAD_PX + (cfg.area_height_m - y) * s
+
+    base = Image.new("RGB", (width, height), WHITE)
+    overlay = Image.new("RGBA", (width, height), (0, 0, 0, 0))
+    over = ImageDraw.Draw(overlay)
+
+    if show_coverage:
+        if world.coverage is None:
+            raise ValueError(
+                "show_coverage needs a world with coverage memory: build it with "
+                "track_coverage=True or add 'coverage' to observation.features"
+            )
+        rows, cols = cfg.grid_shape
+        swept = world.coverage[index].any(axis=0).reshape(rows, cols)
+        cw, ch = cfg.area_width_m / cols, cfg.area_height_m / rows
+        for r, c in zip(*np.nonzero(swept), strict=True):
+            x0, y1 = px(c * cw, r * ch)
+            x1, y0 = px((c + 1) * cw, (r + 1) * ch)
+            over.rectangle((x0, y0, x1, y1), fill=COVERAGE_RGBA)
+
+    pos, yaw, operative = world.pos[index], world.yaw[index], world.operative[index]
+    rng_px = cfg.camera.range_m * s
+    half_fov = cfg.camera.fov_deg / 2
+    for i in np.nonzero(operative)[0]:
+        cx, cy = px(*pos[i])
+        box = (cx - rng_px, cy - rng_px, cx + rng_px, cy + rng_px)
+        if half_fov >= 180:
+            over.ellipse(box, fill=YELLOW_RGBA)
+        else:
+            # Pillow measures angles clockwise from east in image coordinates (y down), so a
+            # world angle (counterclockwise, y up) is negated.
+            centre = -math.degrees(float(yaw[i]))
+            over.pieslice(box, centre - half_fov, centre + half_fov, fill=YELLOW_RGBA)
+    # The camera sees past the walls, but the frame shows only the area.
+    inside = (_PAD_PX, _PAD_PX, _PAD_PX + math.ceil(area_w), _PAD_PX + math.ceil(area_h))
+    clip = overlay.crop(inside)
+    base.paste(clip, inside[:2], clip)
+
+    draw = ImageDraw.Draw(base)
+    x0, y0 = px(0.0, cfg.area_height_m)
+    x1, y1 = px(cfg.area_width_m, 0.0)
+    draw.rectangle((x0, y0, x1, y1), outline=BLACK, width=2)
+
+    target_r = max(3.0, unit)
+    for (tx, ty), found in zip(world.targets[index], world.found[index], strict=True):
+        cx, cy = px(tx, ty)
+        draw.ellipse(
+            (cx - target_r, cy - target_r, cx + target_r, cy + target_r),
+            fill=RED if found else BLUE,
+        )
+
+    mark = max(4.0, 1.2 * unit)
+    for i in range(world.n_drones):
+        cx, cy = px(*pos[i])
+        if not operative[i]:
+            draw.rectangle((cx - mark, cy - mark, cx + mark, cy + mark), fill=BLACK)
+            continue
+        speed = float(world.speed[index, i])
+        if speed > 1e-6:
+            _arrow(draw, (cx, cy), float(world.heading[index, i]), 2.5 * speed * s, ARROW)
+        w = max(2, round(unit / 2))
+        draw.line((cx - mark, cy, cx + mark, cy), fill=GREEN, width=w)
+        draw.line((cx, cy - mark, cx, cy + mark), fill=GREEN, width=w)
+
+    if caption is not None:
+        font = _font(font_px)
+        while font_px > 6 and draw.textlength(caption, font=font) > width - 2 * _PAD_PX:
+            font_px -= 1  # shrink to fit small frames
+            font = _font(font_px)
+        draw.text((_PAD_PX, height - text_h + 2), caption, fill=BLACK, font=font)
+    return np.asarray(base, dtype=np.uint8)
+
+
+def _arrow(
+    draw: ImageDraw.ImageDraw,
+    start: tuple[float, float],
+    angle_rad: float,
+    length_px: float,
+    colour: tuple[int, int, int],
+) -> None:
+    """A line with a triangular head from ``start`` along a world angle (ccw from east)."""
+    dx, dy = math.cos(angle_rad), -math.sin(angle_rad)  # image y points down
+    end = (start[0] + dx * length_px, start[1] + dy * length_px)
+    head = max(4.0, 0.35 * length_px)
+    draw.line((start, end), fill=colour, width=max(1, round(head / 3)))
+    left = (end[0] - head * (dx + 0.5 * dy), end[1] - head * (dy - 0.5 * dx))
+    right = (end[0] - head * (dx - 0.5 * dy), end[1] - head * (dy + 0.5 * dx))
+    draw.polygon((end, left, right), fill=colour)
+
+
+class HumanViewer:
+    """Shows frames in a matplotlib window without blocking (``render_mode="human"``).
+
+    Under a non-interactive backend (Agg, as on a machine without a screen) the frame is drawn
+    on the figure's canvas but nothing is shown and nothing waits, so scripts and tests run.
+    """
+
+    def __init__(self, fps: float, title: str = "drone search") -> None:
+        self.fps = fps
+        self.title = title
+        self._fig: Any = None
+        self._image: Any = None
+
+    def show(self, frame: np.ndarray) -> None:
+        """Display one (H, W, 3) frame and let the GUI event loop run for one frame period."""
+        import matplotlib.pyplot as plt  # imported lazily: only human mode needs pyplot
+
+        if self._fig is None or not plt.fignum_exists(self._fig.number):
+            self._fig, ax = plt.subplots(num=self.title)
+            ax.set_axis_off()
+            self._image = ax.imshow(frame)
+            self._fig.tight_layout()
+        else:
+            self._image.set_data(frame)
+        if plt.get_backend().lower() in _NON_INTERACTIVE:
+            self._fig.canvas.draw()
+        else:
+            plt.pause(1.0 / self.fps)
+
+    def close(self) -> None:
+        """Close the window, if one was opened."""
+        if self._fig is not None:
+            import matplotlib.pyplot as plt
+
+            plt.close(self._fig)
+            self._fig = None
+
+
+def write_video(
+    frames: Sequence[np.ndarray] | np.ndarray, path: str | Path, fps: float = 10.0
+) -> Path:
+    """Write frames (each (H, W, 3) uint8) as an animated ``.gif`` or an ``.mp4`` video.
+
+    GIFs are written with Pillow (no extra dependency; consecutive identical frames are merged
+    by the GIF encoder, so a changing caption keeps one frame per step). MP4 needs the
+    ``imageio-ffmpeg`` package (``pip install 'dronesearch[video]'``).
+
+    :raises ValueError: no frames, an unknown suffix, or ``.mp4`` without imageio-ffmpeg.
+    """
+    import imageio.v3 as iio
+
+    out = Path(path)
+    if len(frames) == 0:
+        raise ValueError("write_video needs at least one frame")
+    if fps <= 0:
+        raise ValueError(f"fps must be > 0, got {fps}")
+    suffix = out.suffix.lower()
+    if suffix not in (".gif", ".mp4"):
+        raise ValueError(f"video path must end in .gif or .mp4, got {str(out)!r}")
+    stack = np.stack([np.asarray(f, dtype=np.uint8) for f in frames])
+    if suffix == ".mp4":
+        try:
+            import imageio_ffmpeg  # noqa: F401
+        except ImportError:
+            raise ValueError(
+                f"writing {out.name} needs imageio-ffmpeg: `pip install 'dronesearch[video]'` "
+                "(or `pip install imageio-ffmpeg`), or write a .gif instead"
+            ) from None
+        # H.264 wants sides divisible by 16; pad with white instead of letting ffmpeg rescale.
+        _, h, w, _ = stack.shape
+        ph, pw = -h % 16, -w % 16
+        if ph or pw:
+            stack = np.pad(stack, ((0, 0), (0, ph), (0, pw), (0, 0)), constant_values=255)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        iio.imwrite(out, stack, plugin="FFMPEG", fps=fps)
+        return out
+    out.parent.mkdir(parents=True, exist_ok=True)
+    iio.imwrite(out, stack, plugin="pillow", duration=round(1000.0 / fps), loop=0)
+    return out
+
+
+def write_episode_video(
+    cfg: WorldConfig,
+    policy_fn: JointPolicy,
+    out: str | Path,
+    seed: int | None = 0,
+    fps: float = 10.0,
+    scale_px_per_m: float | None = None,
+    show_coverage: bool = True,
+) -> dict[str, Any]:
+    """Play one episode of ``policy_fn`` in a fresh world and write it as a video.
+
+    :param cfg: the world configuration.
+    :param policy_fn: the team's policy, (obs (1, N, D), episode_start (1,)) -> actions (1, N).
+    :param out: the video path (``.gif``, or ``.mp4`` with imageio-ffmpeg).
+    :param seed: the world's seed (the same seed replays the same layout and noise).
+    :param fps: frames per second of the video (one frame per step, plus the start).
+    :param scale_px_per_m: drawing scale (None: fit to ``FIT_PX``).
+    :param show_coverage: shade the team's swept cells.
+    :returns: the episode's statistics (``envs.core.EPISODE_KEYS``), ``frames`` and ``path``.
+    """
+    from envs.core import EPISODE_KEYS, BatchedSearchWorld
+
+    world = BatchedSearchWorld(cfg, n_worlds=1, seed=seed, autoreset=False, track_coverage=True)
+    obs = world.reset(seed=seed)
+    start = np.ones(1, dtype=bool)
+    frames = [render_world(world, 0, scale_px_per_m, show_coverage, status_line(world))]
+    stats: dict[str, Any] = {}
+    while not stats:
+        result = world.step(np.asarray(policy_fn(obs, start)).reshape(1, world.n_drones))
+        obs, start = result.obs, result.done.copy()
+        frames.append(render_world(world, 0, scale_px_per_m, show_coverage, status_line(world)))
+        if result.episodes:
+            stats = {k: result.episodes[k][0].item() for k in EPISODE_KEYS}
+    path = write_video(frames, out, fps)
+    return {**stats, "frames": len(frames), "path": str(path)}

@@ -1,0 +1,229 @@
+"""Gymnasium face of the search world for one drone: ``gymnasium.make("DroneSearch-v0")``."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from envs.config import WorldConfig
+from envs.core import N_ACTIONS, BatchedSearchWorld
+from envs.faces import RENDER_FPS, RENDER_MODES, check_action, resolve_world_config, team_stats
+from envs.render import HumanViewer, render_world, status_line
+
+if TYPE_CHECKING:  # envs.vec_env imports SB3 (and torch); this env must not need them
+    from envs.vec_env import TeammatePolicy
+
+
+class RandomTeammate:
+    """Uniform random actions drawn from an env's ``np_random`` (so seeded resets replay it)."""
+
+    def __init__(self, env: gym.Env[Any, Any]) -> None:
+        self.env = env
+
+    def __call__(self, obs: np.ndarray, episode_start: np.ndarray) -> np.ndarray:
+        """One random action per world: (B, D), (B,) -> (B,)."""
+        return self.env.np_random.integers(0, N_ACTIONS, size=obs.shape[0])
+
+
+class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
+    """One drone of the search team; its teammates are driven by given policies.
+
+    ## Description
+    The multi-target search of Yehoshua et al. (DA2C) seen by one drone (index ``drone``):
+    N drones fly over a 60 m x 45 m area and look for T static targets with a downward
+    camera whose footprint is a 60 degree, 10 m sector around its yaw. The other drones act
+    through ``TeammatePolicy`` callables, (obs (1, D), episode_start (1,)) -> actions (1,),
+    by default uniformly random actions drawn from this env's ``np_random`` (so a seeded
+    ``reset`` replays them). One ``envs.core.BatchedSearchWorld`` with ``n_worlds=1`` and
+    ``autoreset=False`` runs it; the env is for SB3 baselines, checks and tutorials (training
+    at scale uses ``envs.vec_env`` over many worlds).
+
+    ## Action Space
+    `Discrete(6)`:
+
+    | action | name      | effect                                                 |
+    |--------|-----------|--------------------------------------------------------|
+    | 0      | north     | move north at 1 m/s for one step                       |
+    | 1      | east      | move east                                              |
+    | 2      | south     | move south                                             |
+    | 3      | west      | move west                                              |
+    | 4      | yaw_left  | hover and turn the camera +30 degrees (counterclockwise)|
+    | 5      | yaw_right | hover and turn the camera -30 degrees (clockwise)      |
+
+    Direction, speed and yaw get zero-mean Gaussian noise (std 0.1 rad, 0.1 m/s, 0.1 rad).
+
+    ## Observation Space
+    `Box(low, high, (12,), float32)` with the default ``features: [paper]``:
+
+    | index | name           | min  | max | meaning                                     |
+    |-------|----------------|------|-----|---------------------------------------------|
+    | 0     | x              | 0.0  | 1.0 | east position / area width                  |
+    | 1     | y              | 0.0  | 1.0 | north position / area height                |
+    | 2     | motion_cos     | -1.0 | 1.0 | cos of the direction of motion (0 = east)   |
+    | 3     | motion_sin     | -1.0 | 1.0 | sin of the direction of motion              |
+    | 4     | speed          | 0.0  | 2.0 | speed / commanded speed (0 while hovering)  |
+    | 5     | yaw_cos        | -1.0 | 1.0 | cos of the camera yaw                       |
+    | 6     | yaw_sin        | -1.0 | 1.0 | sin of the camera yaw                       |
+    | 7     | wall_west      | 0.0  | 1.0 | distance to the west wall, capped, / cap    |
+    | 8     | wall_east      | 0.0  | 1.0 | distance to the east wall, capped, / cap    |
+    | 9     | wall_south     | 0.0  | 1.0 | distance to the south wall, capped, / cap   |
+    | 10    | wall_north     | 0.0  | 1.0 | distance to the north wall, capped, / cap   |
+    | 11    | found_fraction | 0.0  | 1.0 | targets the team has found / targets        |
+
+    The ``time`` feature adds ``battery_left`` in [0, 1]; ``coverage`` adds the drone's own
+    swept-cell grid (rows x cols values in {0, 1}). ``envs.observation.observation_layout``
+    lists every index of any configuration.
+
+    ## Rewards
+    The shared reward, +900 for each target the team newly detects (by any drone), plus the
+    drone's individual reward: -0.1 per step while operative and -500 on the step it crashes.
+
+    ## Starting State
+    Targets are placed uniformly at random in the area. The drones start together about 3 m
+    from the south and west walls, hovering, with the camera facing along the diagonal into
+    the area (``start: random`` or ``edge`` change this).
+
+    ## Episode End
+    1. Termination: the controlled drone leaves the area (crash), ``info["crashed"]`` True.
+    2. Termination: the team has found every target.
+    3. Termination: every drone has crashed.
+    4. Truncation: the episode reaches ``max_steps`` (900) steps.
+
+    When the team's episode ends (2-4), ``info["team"]`` holds its ``team_return``,
+    ``targets_found``, ``success``, ``steps``, ``crashes``, ``area_covered`` (NaN unless
+    coverage is tracked) and ``localisation_error_m``.
+
+    ## Arguments
+    ```python
+    import gymnasium, envs
+    env = gymnasium.make("DroneSearch-v0", config=None, drone=0, teammates=None,
+                         render_mode=None, show_coverage=False, **overrides)
+    ```
+    * ``config``: an ``envs.config.WorldConfig`` or a dict of its fields (default: paper).
+    * ``drone``: index of the controlled drone.
+    * ``teammates``: one ``TeammatePolicy`` for all other drones, or a dict drone index ->
+      policy (drones left out act at random); None: random teammates.
+    * ``render_mode``: ``"rgb_array"`` (``render()`` returns a frame) or ``"human"``.
+    * ``show_coverage``: track and shade the team's swept cells in rendered frames.
+    * ``scale_px_per_m``: drawing scale of rendered frames (None: 480 px on the long side).
+    * ``**overrides``: world fields, e.g. ``n_drones=2, camera={"fov_deg": 90}``.
+
+    ## Version History
+    * v0: initial version (paper's world, ``paper``/``time``/``coverage`` features).
+    """
+
+    metadata: dict[str, Any] = {"render_modes": RENDER_MODES, "render_fps": RENDER_FPS}  # noqa: RUF012
+
+    def __init__(
+        self,
+        config: WorldConfig | Mapping[str, Any] | None = None,
+        drone: int = 0,
+        teammates: TeammatePolicy | Mapping[int, TeammatePolicy] | None = None,
+        render_mode: str | None = None,
+        show_coverage: bool = False,
+        scale_px_per_m: float | None = None,
+        **overrides: Any,
+    ) -> None:
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise ValueError(
+                f"render_mode must be one of {RENDER_MODES} or None, got {render_mode!r}"
+            )
+        self.cfg = resolve_world_config(config, overrides)
+        n = self.cfg.n_drones
+        if not 0 <= drone < n:
+            raise ValueError(f"drone must be in [0, {n - 1}] (n_drones={n}), got {drone}")
+        self.drone = drone
+        self.render_mode = render_mode
+        self.show_coverage = show_coverage
+        self.scale_px_per_m = scale_px_per_m
+        others = [i for i in range(n) if i != drone]
+        given: Mapping[int, TeammatePolicy]
+        if teammates is None:
+            given = {}
+        elif callable(teammates):
+            given = dict.fromkeys(others, teammates)
+        else:
+            given = teammates
+        bad = sorted(set(given) - set(others))
+        if bad:
+            raise ValueError(f"teammates must be keyed by the other drones {others}, got {bad}")
+        default = RandomTeammate(self)
+        self.teammates: dict[int, TeammatePolicy] = {i: given.get(i, default) for i in others}
+        self.world = BatchedSearchWorld(
+            self.cfg, n_worlds=1, seed=None, autoreset=False, track_coverage=show_coverage
+        )
+        self.observation_space = spaces.Box(
+            self.world.obs_low, self.world.obs_high, dtype=np.float32
+        )
+        self.action_space = spaces.Discrete(N_ACTIONS)
+        self._obs = np.zeros((1, n, self.world.obs_dim), dtype=np.float32)
+        self._start = np.ones(1, dtype=bool)
+        self._viewer: HumanViewer | None = None
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start an episode; a seed reseeds the world and the random teammates."""
+        super().reset(seed=seed)
+        self._obs = self.world.reset(seed=seed)
+        self._start = np.ones(1, dtype=bool)
+        if self.render_mode == "human":
+            self.render()
+        return self._obs[0, self.drone].copy(), {}
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """One step of the team: this drone's action, the teammates' policies' actions.
+
+        :raises ValueError: the action is out of range, not an integer or NaN.
+        """
+        joint = np.zeros((1, self.cfg.n_drones), dtype=np.int64)
+        joint[0, self.drone] = check_action(f"drone_{self.drone}", action)
+        for i, policy in self.teammates.items():
+            a = np.asarray(policy(self._obs[:, i], self._start)).reshape(-1)
+            if a.shape != (1,):
+                raise ValueError(f"teammate policy of drone_{i} must return 1 action, got {a!r}")
+            joint[0, i] = check_action(f"drone_{i} (teammate)", a[0])
+        res = self.world.step(joint)
+        self._obs = res.obs
+        self._start = np.zeros(1, dtype=bool)
+        crashed = bool(res.crashed[0, self.drone])
+        terminated = crashed or bool(res.terminated[0])
+        truncated = bool(res.truncated[0]) and not crashed
+        info: dict[str, Any] = {}
+        if crashed:
+            info["crashed"] = True
+        if res.episodes:
+            info["team"] = team_stats(res.episodes)
+        if self.render_mode == "human":
+            self.render()
+        return (
+            res.final_obs[0, self.drone].copy(),
+            float(res.rewards[0, self.drone]),
+            terminated,
+            truncated,
+            info,
+        )
+
+    def render(self) -> np.ndarray | None:
+        """A frame (``rgb_array``), a window update (``human``), or None without a mode."""
+        if self.render_mode is None:
+            return None
+        frame = render_world(
+            self.world, 0, self.scale_px_per_m, self.show_coverage, status_line(self.world)
+        )
+        if self.render_mode == "rgb_array":
+            return frame
+        if self._viewer is None:
+            self._viewer = HumanViewer(self.metadata["render_fps"], "DroneSearch-v0")
+        self._viewer.show(frame)
+        return None
+
+    def close(self) -> None:
+        """Close the human-mode window, if any."""
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None
