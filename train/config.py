@@ -25,7 +25,10 @@ class TrainConfig(BaseModel):
     torch_threads: int = Field(1, ge=1)
     """torch.set_num_threads: one is fastest for these small MLPs on 2 cores."""
     final_eval_episodes: int = Field(100, ge=0)
-    """Episodes of the quick evaluation printed at the end of training."""
+    """Episodes of the quick evaluation printed at the end of training (seeded from
+    ``eval.seed``, fresh layouts), played deterministically and stochastically."""
+    tensorboard: bool = True
+    """Write TensorBoard logs to ``RUN/tb`` (each drone's SB3 scalars and team scalars)."""
 
     @model_validator(mode="after")
     def _has_budget(self) -> TrainConfig:

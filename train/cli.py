@@ -1,0 +1,85 @@
+"""``dronesearch train``: train a team from a YAML config, or resume a run.
+
+    dronesearch train CONFIG [--seed N] [--out DIR] [--set key.path=value ...] [--no-progress]
+    dronesearch train --resume RUN_DIR [--no-progress]
+
+Thin: parsing only; the work is ``train.run.train_run`` / ``resume_run``. Exit status 0 on
+success, 2 on bad input (config, flags, run folder) or a diverged run, 130 on Ctrl-C (after
+saving a checkpoint and printing how to resume).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from dronesearch.errors import UserError
+
+
+def build_parser(prog: str) -> argparse.ArgumentParser:
+    """Arguments of ``dronesearch train``."""
+    p = argparse.ArgumentParser(
+        prog=prog,
+        description="Train one SB3 model per drone (DA2C) in lockstep, from a YAML config.",
+        epilog="Example: dronesearch train configs/smoke.yaml --set train.n_worlds=8",
+    )
+    p.add_argument("config", nargs="?", type=Path, help="experiment YAML (e.g. configs/paper.yaml)")
+    p.add_argument(
+        "--resume", type=Path, metavar="RUN_DIR", help="continue this run from its last checkpoint"
+    )
+    p.add_argument("--seed", type=int, help="run seed (same as --set seed=N)")
+    p.add_argument("--out", type=Path, help="parent folder of the run folder (default: runs/)")
+    p.add_argument(
+        "--set", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
+        help="override a config value, e.g. --set learner.learning_rate=7e-4 (repeatable)",
+    )  # fmt: skip
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p
+
+
+def main(argv: list[str], prog: str = "dronesearch train") -> int:
+    """Run the command; returns the exit status."""
+    args = build_parser(prog).parse_args(argv)
+    from train.run import TrainingInterruptedError, resume_run, train_run
+    from train.summary import format_summary
+
+    command = ["dronesearch", "train", *argv]
+    try:
+        if args.resume is not None:
+            given = [
+                name
+                for name, value in (
+                    ("CONFIG", args.config), ("--seed", args.seed), ("--out", args.out),
+                    ("--set", args.overrides),
+                )
+                if value
+            ]  # fmt: skip
+            if given:
+                raise UserError(
+                    "--resume continues a run with its own config; it takes no "
+                    f"{', '.join(given)}. To train with another config, start a new run."
+                )
+            run_dir = resume_run(args.resume, progress=not args.no_progress, command=command)
+        else:
+            if args.config is None:
+                raise UserError("give a CONFIG file (e.g. configs/smoke.yaml) or --resume RUN_DIR")
+            from dronesearch.config import load_config
+
+            overrides = list(args.overrides) + (
+                [f"seed={args.seed}"] if args.seed is not None else []
+            )
+            cfg = load_config(args.config, overrides)
+            run_dir = train_run(
+                cfg, args.out or Path("runs"), progress=not args.no_progress, command=command
+            )
+    except TrainingInterruptedError as exc:
+        print(f"{prog}: {exc}", file=sys.stderr)
+        return 130
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
+    summary = json.loads((run_dir / "summary.json").read_text())
+    print(format_summary(summary))
+    return 0

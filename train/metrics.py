@@ -1,0 +1,131 @@
+"""Per-episode training metrics: ``metrics.jsonl`` and the team's TensorBoard scalars.
+
+``metrics.jsonl`` has one JSON object per finished training episode (in the order the worlds
+finished them). Its line count is stored in every checkpoint, so a resumed run first cuts
+the file back to that line and then appends exactly what the uninterrupted run would have.
+
+TensorBoard gets ``team/...`` scalars per episode and ``time/...`` throughput per update,
+all against x = world-steps (joint steps of all worlds), in ``RUN/tb/team``. Each drone's
+own SB3 scalars are written by its model's logger (see ``agents.coordinator``).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+METRIC_KEYS = (
+    "team_return",
+    "targets_found",
+    "success",
+    "steps",
+    "crashes",
+    "area_covered",
+    "localisation_error_m",
+)
+"""Episode statistics copied into each metrics line (those the coordinator reports)."""
+
+TEAM_TAGS = {
+    "team_return": "team/return",
+    "targets_found": "team/targets_found",
+    "success": "team/success",
+    "steps": "team/steps",
+    "crashes": "team/crashes",
+}
+"""TensorBoard tag of each per-episode team statistic."""
+
+
+def _plain(value: Any) -> Any:
+    """A JSON-ready Python scalar (numpy scalars and bools converted, NaN kept as null)."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        f = float(value)
+        return f if math.isfinite(f) else None
+    return value
+
+
+class MetricsLog:
+    """Append-only JSON-lines file of finished episodes, truncatable to a line count."""
+
+    def __init__(self, path: Path, keep_lines: int | None = None) -> None:
+        self.path = path
+        self.lines = 0
+        if keep_lines is None:
+            self.path.write_text("")
+        else:
+            self._truncate(keep_lines)
+        self._fh = self.path.open("a")
+
+    def _truncate(self, keep_lines: int) -> None:
+        """Keep the first ``keep_lines`` lines (those covered by the checkpoint)."""
+        kept: list[str] = []
+        if self.path.exists():
+            with self.path.open() as fh:
+                for line in fh:
+                    if len(kept) == keep_lines:
+                        break
+                    kept.append(line)
+        if len(kept) < keep_lines:
+            raise ValueError(
+                f"{self.path} has {len(kept)} lines but the checkpoint expects {keep_lines}"
+            )
+        self.path.write_text("".join(kept))
+        self.lines = keep_lines
+
+    def write(self, record: dict[str, Any]) -> None:
+        """Append one episode record."""
+        self._fh.write(json.dumps({k: _plain(v) for k, v in record.items()}) + "\n")
+        self.lines += 1
+
+    def flush(self) -> None:
+        """Push written lines to the OS (done before every checkpoint)."""
+        self._fh.flush()
+
+    def close(self) -> None:
+        """Flush and close the file."""
+        self._fh.close()
+
+
+def read_metrics(path: Path) -> list[dict[str, Any]]:
+    """All records of a ``metrics.jsonl`` file."""
+    with path.open() as fh:
+        return [json.loads(line) for line in fh if line.strip()]
+
+
+class TeamBoard:
+    """TensorBoard writer of the team scalars (``team/...``, ``time/...``)."""
+
+    def __init__(self, log_dir: Path, purge_step: int | None = None) -> None:
+        # Imported here: tensorboard's import is slow and not needed without logging.
+        from torch.utils.tensorboard import SummaryWriter
+
+        # purge_step hides events a crashed run logged after its last checkpoint.
+        self._writer = SummaryWriter(str(log_dir), purge_step=purge_step)
+
+    def episode(self, record: dict[str, Any], world_steps: int) -> None:
+        """Scalars of one finished episode at x = ``world_steps``."""
+        for key, tag in TEAM_TAGS.items():
+            if key in record and record[key] is not None:
+                self._writer.add_scalar(tag, float(record[key]), world_steps)
+
+    def throughput(
+        self, world_steps_per_s: float, transitions_per_s: float, world_steps: int
+    ) -> None:
+        """Training speed over the last update."""
+        self._writer.add_scalar("time/world_steps_per_s", world_steps_per_s, world_steps)
+        self._writer.add_scalar("time/agent_transitions_per_s", transitions_per_s, world_steps)
+
+    def flush(self) -> None:
+        """Write pending events to disk."""
+        self._writer.flush()
+
+    def close(self) -> None:
+        """Flush and close the event file."""
+        self._writer.close()

@@ -1,0 +1,386 @@
+"""Training runs: ``train_run`` starts one from a config, ``resume_run`` continues one.
+
+The loop is the coordinator's (``agents.coordinator``): one ``train_iteration()`` is
+``n_steps`` lockstep ticks of all worlds plus one update of every drone's model. Around it
+this module keeps the run folder (``train.rundir``): per-episode metrics and TensorBoard
+scalars, atomic checkpoints every ``train.checkpoint_every_steps`` world-steps, the final
+models, and a summary with a quick evaluation.
+
+Exactness of resume: a checkpoint is taken only between iterations, holds the coordinator's
+whole ``state_dict()`` (models with optimizers, worlds, views, RNG states) and the loop state
+(episodes, metrics lines, elapsed time), so a resumed run writes the same ``metrics.jsonl``
+as an uninterrupted one (wall times aside). Ctrl-C therefore only raises a flag; the loop
+finishes its iteration, checkpoints and stops (a second Ctrl-C aborts at once, leaving the
+previous checkpoint).
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import signal
+import sys
+import time
+from collections import deque
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from types import FrameType
+from typing import Any
+
+import torch
+import yaml
+from tqdm import tqdm
+
+from dronesearch.config import ExperimentConfig, validate_config
+from dronesearch.errors import ConfigError, UserError
+from train import checkpoint as ckpt
+from train import rundir
+from train.metrics import METRIC_KEYS, MetricsLog, TeamBoard
+from train.summary import quick_eval
+
+
+class TrainingInterruptedError(Exception):
+    """Ctrl-C stopped the run; ``checkpoint`` is where it can resume from (or None)."""
+
+    def __init__(self, run_dir: Path, checkpoint: Path | None, saved: bool) -> None:
+        self.run_dir, self.checkpoint, self.saved = run_dir, checkpoint, saved
+        if checkpoint is None:
+            msg = f"interrupted before the first checkpoint; {run_dir} cannot be resumed"
+        else:
+            what = "saved a checkpoint" if saved else "kept the last checkpoint"
+            msg = (
+                f"interrupted: {what} ({checkpoint.name}).\n"
+                f"Resume with: dronesearch train --resume {run_dir}"
+            )
+        super().__init__(msg)
+
+
+class TrainingDivergedError(UserError):
+    """A loss or an observation became NaN or infinite; the last good checkpoint is kept."""
+
+
+@dataclass
+class LoopState:
+    """What the trainer itself must remember across a resume."""
+
+    episodes: int = 0
+    """Training episodes finished so far (all worlds)."""
+    metrics_lines: int = 0
+    """Lines of ``metrics.jsonl`` covered by this state."""
+    elapsed_s: float = 0.0
+    """Training wall time so far, summed over every start and resume."""
+    finished: bool = False
+    """The budget was reached (a finished run cannot be resumed)."""
+
+
+def _coordinator_module() -> Any:
+    """``agents.coordinator``, looked up at call time (tests substitute a fake)."""
+    return importlib.import_module("agents.coordinator")
+
+
+def train_run(
+    cfg: ExperimentConfig,
+    out: Path = Path("runs"),
+    *,
+    run_dir: Path | None = None,
+    progress: bool = True,
+    command: list[str] | None = None,
+) -> Path:
+    """Train a team from ``cfg`` in a new run folder (under ``out`` or exactly ``run_dir``).
+
+    Returns the run folder. Raises ``TrainingInterruptedError`` on Ctrl-C (after checkpointing)
+    and ``TrainingDivergedError`` (a ``UserError``) on NaN/inf.
+    """
+    run_dir = (
+        rundir.prepare_run_dir(run_dir) if run_dir is not None else rundir.new_run_dir(cfg, out)
+    )
+    rundir.write_config(run_dir, cfg)
+    rundir.append_command(run_dir, command)
+    rundir.write_meta(run_dir, cfg)
+    if progress:
+        tqdm.write(f"run folder: {run_dir}", file=sys.stderr)
+    _Trainer(cfg, run_dir, progress).run(None)
+    return run_dir
+
+
+def resume_run(run_dir: Path, progress: bool = True, command: list[str] | None = None) -> Path:
+    """Continue the run in ``run_dir`` from its newest checkpoint, with its own config."""
+    cfg, path, state = check_resumable(run_dir)
+    rundir.append_command(run_dir, command if command is not None else ["(resume from Python)"])
+    rundir.note_resume(run_dir)
+    if progress:
+        tqdm.write(f"resuming {run_dir} from {path.name}", file=sys.stderr)
+    _Trainer(cfg, run_dir, progress).run(state)
+    return run_dir
+
+
+def check_resumable(run_dir: Path) -> tuple[ExperimentConfig, Path, dict[str, Any]]:
+    """Config, checkpoint path and state of a run that can resume; else a clear ``UserError``."""
+    cfg_path = run_dir / rundir.CONFIG
+    if not run_dir.is_dir() or not cfg_path.is_file():
+        raise UserError(f"{run_dir} is not a run folder (no {rundir.CONFIG}); nothing to resume")
+    try:
+        data = yaml.safe_load(cfg_path.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{cfg_path}: not valid YAML: {exc}") from None
+    cfg = validate_config(data if isinstance(data, dict) else {}, source=str(cfg_path))
+    try:
+        path, state = ckpt.load_latest(run_dir / rundir.CHECKPOINTS)
+    except ckpt.CheckpointError as exc:
+        raise UserError(
+            f"cannot resume {run_dir}: {exc} (it stopped before its first checkpoint)"
+        ) from None
+    stored = state.get("config")
+    if stored != cfg.to_dict():
+        diff = ", ".join(_diff_keys(stored or {}, cfg.to_dict())) or "(unreadable stored config)"
+        raise UserError(
+            f"cannot resume {run_dir}: its {rundir.CONFIG} differs from the config the run was "
+            f"trained with (changed: {diff}). A resumed run keeps its config; to train with "
+            "another config start a new run."
+        )
+    if state["loop"].get("finished") and _completed(run_dir):
+        raise UserError(f"{run_dir} already finished its budget; nothing to resume")
+    return cfg, path, state
+
+
+def _completed(run_dir: Path) -> bool:
+    """The run wrote its final summary.
+
+    A finished run that crashed in its final evaluation has not: resuming it just saves the
+    models and evaluates.
+    """
+    try:
+        return bool(json.loads((run_dir / rundir.SUMMARY).read_text()).get("status") == "completed")
+    except (OSError, ValueError):
+        return False
+
+
+def _diff_keys(a: Any, b: Any, prefix: str = "") -> list[str]:
+    """Key paths where two nested plain-data configs differ."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        out: list[str] = []
+        for key in sorted(set(a) | set(b)):
+            out += _diff_keys(a.get(key), b.get(key), f"{prefix}{key}.")
+        return out
+    return [] if a == b else [prefix.rstrip(".")]
+
+
+@contextmanager
+def _sigint_flag() -> Iterator[list[bool]]:
+    """Turn the first Ctrl-C into a flag (checked between iterations); a second one raises."""
+    flag = [False]
+
+    def handler(signum: int, frame: FrameType | None) -> None:
+        if flag[0]:
+            raise KeyboardInterrupt
+        flag[0] = True
+
+    try:
+        previous = signal.signal(signal.SIGINT, handler)
+    except ValueError:  # not the main thread: no Ctrl-C can reach us here anyway
+        yield flag
+        return
+    try:
+        yield flag
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+class _Trainer:
+    """One start or resume of a run: builds the coordinator and drives it to the budget."""
+
+    def __init__(self, cfg: ExperimentConfig, run_dir: Path, progress: bool) -> None:
+        self.cfg, self.run_dir, self.progress = cfg, run_dir, progress
+        self.tc = cfg.train
+        self.loop = LoopState()
+        self.last_ckpt: Path | None = None
+        self.returns: deque[float] = deque(maxlen=100)
+
+    def run(self, state: dict[str, Any] | None) -> None:
+        torch.set_num_threads(self.tc.torch_threads)
+        cmod = _coordinator_module()
+        tb = self.run_dir / rundir.TB
+        coord = cmod.Coordinator(
+            self.cfg.world, self.cfg.learner, n_worlds=self.tc.n_worlds, seed=self.cfg.seed,
+            tensorboard_dir=str(tb) if self.tc.tensorboard else None,
+        )  # fmt: skip
+        if state is not None:
+            coord.load_state_dict(state["coordinator"])
+            self.loop = LoopState(**state["loop"])
+            self.returns.extend(state.get("recent_returns", []))
+            self.last_ckpt = ckpt.checkpoint_path(
+                self.run_dir / rundir.CHECKPOINTS, coord.world_steps
+            )
+        self.coord = coord
+        metrics = MetricsLog(
+            self.run_dir / rundir.METRICS, keep_lines=self.loop.metrics_lines if state else None
+        )
+        board = (
+            TeamBoard(tb / "team", purge_step=coord.world_steps if state else None)
+            if self.tc.tensorboard
+            else None
+        )
+        try:
+            self._loop(cmod, metrics, board)
+        finally:
+            metrics.close()
+            if board is not None:
+                board.close()
+        self._finish()
+
+    # ------------------------------------------------------------------------ the loop
+    def _loop(self, cmod: Any, metrics: MetricsLog, board: TeamBoard | None) -> None:
+        coord, tc, loop = self.coord, self.tc, self.loop
+        every = tc.checkpoint_every_steps
+        next_ckpt = (coord.world_steps // every + 1) * every
+        n_agents = self.cfg.world.n_drones
+        base, t0 = loop.elapsed_s, time.perf_counter()
+        session_steps0 = coord.world_steps
+        bar = self._bar()
+        with _sigint_flag() as interrupted:
+            try:
+                while not self._budget_met():
+                    it0 = time.perf_counter()
+                    try:
+                        res = coord.train_iteration()
+                    except cmod.NonFiniteError as exc:
+                        self._diverged(exc)
+                    now = time.perf_counter()
+                    loop.elapsed_s = base + now - t0
+                    for ep in res.episodes:
+                        record = self._record(ep)
+                        metrics.write(record)
+                        if board is not None:
+                            board.episode(record, record["world_steps"])
+                    loop.metrics_lines = metrics.lines
+                    dt_it = max(now - it0, 1e-9)
+                    if board is not None:
+                        ws = res.world_steps / dt_it
+                        board.throughput(ws, ws * n_agents, coord.world_steps)
+                    finished = self._budget_met()
+                    if coord.world_steps >= next_ckpt or finished or interrupted[0]:
+                        loop.finished = finished
+                        metrics.flush()
+                        if board is not None:
+                            board.flush()
+                        self._checkpoint()
+                        next_ckpt = (coord.world_steps // every + 1) * every
+                    session_rate = (coord.world_steps - session_steps0) / max(now - t0, 1e-9)
+                    self._update_bar(bar, res, session_rate)
+                    if interrupted[0] and not finished:
+                        raise TrainingInterruptedError(self.run_dir, self.last_ckpt, saved=True)
+            except KeyboardInterrupt:  # second Ctrl-C: abort now, keep the last checkpoint
+                raise TrainingInterruptedError(self.run_dir, self.last_ckpt, saved=False) from None
+            finally:
+                bar.close()
+
+    def _budget_met(self) -> bool:
+        tc, loop = self.tc, self.loop
+        return (
+            (tc.total_episodes is not None and loop.episodes >= tc.total_episodes)
+            or (tc.total_steps is not None and self.coord.world_steps >= tc.total_steps)
+            or (tc.time_budget_s is not None and loop.elapsed_s >= tc.time_budget_s)
+        )
+
+    def _record(self, ep: dict[str, Any]) -> dict[str, Any]:
+        """One ``metrics.jsonl`` line for a finished episode."""
+        tick = int(ep.get("tick", self.coord.ticks))
+        record: dict[str, Any] = {
+            "episode": self.loop.episodes,
+            "tick": tick,
+            "world_steps": tick * self.tc.n_worlds,
+            "wall_time_s": round(self.loop.elapsed_s, 3),
+        }
+        if "world" in ep:
+            record["world"] = int(ep["world"])
+        record.update({k: ep[k] for k in METRIC_KEYS if k in ep})
+        self.loop.episodes += 1
+        self.returns.append(float(ep["team_return"]))
+        return record
+
+    def _checkpoint(self) -> None:
+        state = {
+            "config": self.cfg.to_dict(),
+            "coordinator": self.coord.state_dict(),
+            "loop": asdict(self.loop),
+            "recent_returns": list(self.returns),
+            "world_steps": self.coord.world_steps,
+        }
+        self.last_ckpt = ckpt.save_checkpoint(
+            self.run_dir / rundir.CHECKPOINTS,
+            self.coord.world_steps,
+            state,
+            self.tc.keep_checkpoints,
+        )
+
+    def _diverged(self, exc: Exception) -> None:
+        where = (
+            f"the last good checkpoint is {self.last_ckpt}"
+            if self.last_ckpt is not None
+            else "no checkpoint had been written yet"
+        )
+        rundir.write_json(
+            self.run_dir / rundir.SUMMARY,
+            {"status": "diverged", "error": str(exc), "run_dir": str(self.run_dir),
+             "last_checkpoint": str(self.last_ckpt) if self.last_ckpt else None},
+        )  # fmt: skip
+        raise TrainingDivergedError(
+            f"training stopped at world-step {self.coord.world_steps}: {exc}\n"
+            f"  {where}. Try a smaller learner.learning_rate or learner.reward_scale "
+            "(a resume would diverge again with the same config)."
+        ) from None
+
+    # ------------------------------------------------------------------- progress bar
+    def _bar(self) -> tqdm:
+        tc, loop, coord = self.tc, self.loop, self.coord
+        if tc.total_steps is not None:
+            total, unit, n = tc.total_steps, "world-step", coord.world_steps
+        elif tc.total_episodes is not None:
+            total, unit, n = tc.total_episodes, "episode", loop.episodes
+        else:
+            total, unit, n = int(tc.time_budget_s or 0), "s", int(loop.elapsed_s)
+        self._bar_unit = unit
+        return tqdm(
+            total=total, initial=min(n, total), unit=unit, disable=not self.progress,
+            dynamic_ncols=True, file=sys.stderr, desc=self.cfg.name, leave=True,
+        )  # fmt: skip
+
+    def _update_bar(self, bar: tqdm, res: Any, rate: float) -> None:
+        if bar.disable:
+            return
+        unit = self._bar_unit
+        value = {"world-step": self.coord.world_steps, "episode": self.loop.episodes}.get(
+            unit, int(self.loop.elapsed_s)
+        )
+        bar.update(min(value, bar.total) - bar.n)
+        recent = list(self.returns)[-20:]
+        ret = f"{sum(recent) / len(recent):.1f}" if recent else "-"
+        bar.set_postfix_str(f"return {ret}, {rate:,.0f} world-steps/s", refresh=False)
+
+    # ------------------------------------------------------------------------ the end
+    def _finish(self) -> None:
+        coord, loop = self.coord, self.loop
+        coord.save_models(self.run_dir / rundir.MODELS)
+        final_eval = quick_eval(self.cfg, coord.team())
+        wall = loop.elapsed_s
+        recent = list(self.returns)
+        summary = {
+            "status": "completed",
+            "run_dir": str(self.run_dir),
+            "episodes": loop.episodes,
+            "ticks": coord.ticks,
+            "n_worlds": self.tc.n_worlds,
+            "world_steps": coord.world_steps,
+            "agent_transitions": coord.world_steps * self.cfg.world.n_drones,
+            "wall_time_s": wall,
+            "world_steps_per_s": coord.world_steps / wall if wall > 0 else 0.0,
+            "agent_transitions_per_s": coord.world_steps * self.cfg.world.n_drones / wall
+            if wall > 0
+            else 0.0,
+            "train_return_last_100": sum(recent) / len(recent) if recent else None,
+            "final_eval": final_eval,
+            "last_checkpoint": str(self.last_ckpt) if self.last_ckpt else None,
+        }
+        rundir.write_json(self.run_dir / rundir.SUMMARY, summary)

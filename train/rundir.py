@@ -1,0 +1,152 @@
+"""The run folder: where a training run keeps its config, provenance and outputs.
+
+```
+RUN/config.yaml      resolved ExperimentConfig (every default spelled out)
+RUN/command.txt      the command line (one line per start or resume)
+RUN/meta.json        package version, git revision, seed, library versions, start time
+RUN/models/          final SB3 zips: drone_{i}.zip (or shared.zip)
+RUN/checkpoints/     ckpt_{world_steps}.pkl, the newest K (see train.checkpoint)
+RUN/tb/              TensorBoard: drone_{i}/... (SB3 loggers) and team/ (team scalars)
+RUN/metrics.jsonl    one JSON object per finished training episode
+RUN/summary.json     end of training: totals, throughput, quick evaluation
+```
+
+No hostname or user name is recorded. Run folders belong under ``runs/`` (gitignored).
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import platform
+import shlex
+import subprocess
+from collections.abc import Sequence
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+import dronesearch
+from dronesearch.config import ExperimentConfig
+from dronesearch.errors import UserError
+
+CONFIG = "config.yaml"
+COMMAND = "command.txt"
+META = "meta.json"
+METRICS = "metrics.jsonl"
+SUMMARY = "summary.json"
+MODELS = "models"
+CHECKPOINTS = "checkpoints"
+TB = "tb"
+
+
+def utc_now() -> str:
+    """Current UTC time, ISO 8601 to the second."""
+    return dt.datetime.now(dt.timezone.utc).replace(microsecond=0).isoformat()
+
+
+def new_run_dir(cfg: ExperimentConfig, out: Path) -> Path:
+    """Create ``out/{name}__seed{seed}__{YYYYmmdd-HHMMSS}`` (suffixed if it exists)."""
+    stamp = dt.datetime.now().strftime("%Y%m%d-%H%M%S")
+    base = f"{cfg.name}__seed{cfg.seed}__{stamp}"
+    out.mkdir(parents=True, exist_ok=True)
+    for k in range(1000):
+        path = out / (base if k == 0 else f"{base}-{k}")
+        try:
+            path.mkdir()
+        except FileExistsError:
+            continue
+        return path
+    raise UserError(f"could not create a fresh run folder under {out}")
+
+
+def prepare_run_dir(path: Path) -> Path:
+    """Use a given folder for a new run: it may exist but must not hold a run already."""
+    if (path / CONFIG).exists():
+        raise UserError(
+            f"{path} already holds a run; continue it with `dronesearch train --resume {path}` "
+            "or choose another folder"
+        )
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def write_config(run_dir: Path, cfg: ExperimentConfig) -> None:
+    """The resolved config, as YAML that ``load_config`` reads back to the same config."""
+    (run_dir / CONFIG).write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
+
+
+def append_command(run_dir: Path, command: Sequence[str] | None) -> None:
+    """Append the shell-quoted command line (or a note for API calls) to ``command.txt``."""
+    line = shlex.join(command) if command is not None else "(started from Python: train.run)"
+    with (run_dir / COMMAND).open("a") as fh:
+        fh.write(line + "\n")
+
+
+def git_revision() -> tuple[str | None, bool | None]:
+    """``git rev-parse HEAD`` of the source tree of this package, and whether it is dirty."""
+    root = Path(dronesearch.__file__).resolve().parent.parent
+
+    def git(*args: str) -> str | None:
+        try:
+            res = subprocess.run(
+                ["git", *args], cwd=root, capture_output=True, text=True, timeout=10, check=False
+            )
+        except (OSError, subprocess.SubprocessError):
+            return None
+        return res.stdout.strip() if res.returncode == 0 else None
+
+    rev = git("rev-parse", "HEAD")
+    if rev is None:
+        return None, None
+    status = git("status", "--porcelain", "--untracked-files=no")
+    return rev, (bool(status) if status is not None else None)
+
+
+def _version(dist: str) -> str | None:
+    try:
+        return metadata.version(dist)
+    except metadata.PackageNotFoundError:
+        return None
+
+
+def write_meta(run_dir: Path, cfg: ExperimentConfig) -> dict[str, Any]:
+    """Provenance of the run: what code and libraries produced it, and when."""
+    rev, dirty = git_revision()
+    meta: dict[str, Any] = {
+        "package": "dronesearch",
+        "version": dronesearch.__version__,
+        "git_revision": rev,
+        "git_dirty": dirty,
+        "seed": cfg.seed,
+        "python": platform.python_version(),
+        "torch": _version("torch"),
+        "stable_baselines3": _version("stable-baselines3"),
+        "gymnasium": _version("gymnasium"),
+        "numpy": _version("numpy"),
+        "platform": f"{platform.system()}-{platform.machine()}",
+        "started_utc": utc_now(),
+        "resumed_utc": [],
+    }
+    (run_dir / META).write_text(json.dumps(meta, indent=2) + "\n")
+    return meta
+
+
+def note_resume(run_dir: Path) -> None:
+    """Record a resume in ``meta.json``."""
+    path = run_dir / META
+    try:
+        meta = json.loads(path.read_text())
+    except (OSError, ValueError):
+        meta = {}
+    meta.setdefault("resumed_utc", []).append(utc_now())
+    path.write_text(json.dumps(meta, indent=2) + "\n")
+
+
+def write_json(path: Path, data: dict[str, Any]) -> None:
+    """Write a JSON file via a temporary file, so readers never see half of it."""
+    tmp = path.with_name(f".tmp-{path.name}")
+    tmp.write_text(json.dumps(data, indent=2) + "\n")
+    tmp.replace(path)
