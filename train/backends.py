@@ -1,0 +1,184 @@
+"""Where the trials of a sweep run: a local process pool, or Ray for more than one machine.
+
+A backend takes a picklable function and a list of tasks and yields ``(task, outcome)`` as
+trials finish, in any order; the outcome is the function's return value, or the exception
+if the worker itself died (the trial function records its own errors and does not raise).
+
+* ``LocalBackend``: ``concurrent.futures.ProcessPoolExecutor`` with the ``spawn`` start
+  method (no inherited threads or locks from the driver), one trial per worker, each worker
+  limited to ``threads`` BLAS/OpenMP/torch threads so parallel trials do not fight for cores.
+* ``RayBackend``: each trial is a Ray task with ``num_cpus=cpus_per_trial``; connects to a
+  running cluster at ``address`` or starts a local Ray instance. Ray is an optional extra.
+  On a multi-node cluster the sweep folder must be on a filesystem all nodes share, and
+  every node needs dronesearch installed.
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing
+import os
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from typing import Any, Protocol, TypeVar
+
+from dronesearch.errors import UserError
+
+T = TypeVar("T")
+BACKENDS = ("local", "ray")
+RAY_INSTALL_HINT = (
+    "the ray backend needs Ray, an optional extra: pip install 'dronesearch[ray]' "
+    "(or `pip install .[ray]` in a checkout)"
+)
+_THREAD_VARS = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS", "NUMEXPR_NUM_THREADS")
+
+
+class Backend(Protocol):
+    """Runs ``fn`` over tasks, yielding each task with its result (or the worker's error)."""
+
+    name: str
+
+    def run(
+        self, fn: Callable[[T], dict[str, Any]], tasks: Sequence[T]
+    ) -> Iterator[tuple[T, dict[str, Any] | BaseException]]:
+        """Yield ``(task, fn(task))`` as trials finish; an exception if the worker died."""
+        ...
+
+
+def thread_env(threads: int) -> dict[str, str]:
+    """Environment variables that cap the native thread pools of numpy and torch."""
+    return dict.fromkeys(_THREAD_VARS, str(threads))
+
+
+def limit_threads(threads: int) -> None:
+    """Cap this process's native and torch threads (call before heavy imports if possible)."""
+    os.environ.update(thread_env(threads))
+    import torch  # lazy import: imported here so the driver never pays for it
+
+    torch.set_num_threads(threads)
+
+
+def default_workers() -> int:
+    """The cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+class LocalBackend:
+    """A pool of ``workers`` spawned processes on this machine, one trial per process."""
+
+    name = "local"
+
+    def __init__(self, workers: int | None = None, threads: int = 1) -> None:
+        if workers is not None and workers < 1:
+            raise UserError(f"--workers must be at least 1, got {workers}")
+        self.workers = workers or default_workers()
+        self.threads = threads
+
+    def run(
+        self, fn: Callable[[T], dict[str, Any]], tasks: Sequence[T]
+    ) -> Iterator[tuple[T, dict[str, Any] | BaseException]]:
+        """Run the tasks in the pool, yielding them as they finish."""
+        if not tasks:
+            return
+        pool = ProcessPoolExecutor(
+            max_workers=min(self.workers, len(tasks)),
+            mp_context=multiprocessing.get_context("spawn"),
+            initializer=limit_threads,
+            initargs=(self.threads,),
+        )
+        try:
+            pending: dict[Future[dict[str, Any]], T] = {pool.submit(fn, t): t for t in tasks}
+            while pending:
+                done, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for future in done:
+                    task = pending.pop(future)
+                    error = future.exception()
+                    yield task, (error if error is not None else future.result())
+        finally:
+            # On Ctrl-C or a closed generator, drop queued trials; running ones are killed
+            # with the pool and resume from their checkpoints on the next run.
+            pool.shutdown(wait=True, cancel_futures=True)
+
+
+class RayBackend:
+    """Each trial a Ray task; a running cluster at ``address`` or a local Ray instance."""
+
+    name = "ray"
+
+    def __init__(
+        self, address: str | None = None, cpus_per_trial: float = 1.0, workers: int | None = None
+    ) -> None:
+        try:
+            import ray  # noqa: F401 - optional dependency
+        except ImportError:
+            raise UserError(RAY_INSTALL_HINT) from None
+        if cpus_per_trial <= 0:
+            raise UserError(f"--cpus-per-trial must be positive, got {cpus_per_trial}")
+        self.address = address
+        self.cpus_per_trial = cpus_per_trial
+        self.workers = workers
+
+    def run(
+        self, fn: Callable[[T], dict[str, Any]], tasks: Sequence[T]
+    ) -> Iterator[tuple[T, dict[str, Any] | BaseException]]:
+        """Submit every task to Ray and yield them as they finish."""
+        import ray
+
+        if not tasks:
+            return
+        threads = max(1, int(self.cpus_per_trial))
+        started = not ray.is_initialized()
+        if started:
+            # A local instance gets --workers CPUs (default: all cores); a cluster has its own.
+            num_cpus = None if self.address else (self.workers or default_workers())
+            ray.init(
+                address=self.address,
+                num_cpus=num_cpus,
+                include_dashboard=False,
+                log_to_driver=False,
+                logging_level=logging.WARNING,
+                configure_logging=True,
+                runtime_env={"env_vars": thread_env(threads)},
+            )
+        refs: dict[Any, T] = {}
+        try:
+            remote: Any = ray.remote(num_cpus=self.cpus_per_trial, max_retries=0)(_ray_call)
+            refs = {remote.remote(fn, task, threads): task for task in tasks}
+            while refs:
+                done, _ = ray.wait(list(refs), num_returns=1)
+                task = refs.pop(done[0])
+                try:
+                    outcome: dict[str, Any] | BaseException = ray.get(done[0])
+                except Exception as exc:  # the worker died or could not unpickle the task
+                    outcome = exc
+                yield task, outcome
+        finally:
+            for ref in refs:  # left over only on Ctrl-C or a closed generator
+                ray.cancel(ref, force=True)
+            if started:
+                ray.shutdown()
+
+
+def _ray_call(fn: Callable[[T], dict[str, Any]], task: T, threads: int) -> dict[str, Any]:
+    """Body of a Ray task: cap threads to the task's CPU budget, then run the trial."""
+    limit_threads(threads)
+    return fn(task)
+
+
+def make_backend(
+    name: str,
+    workers: int | None = None,
+    address: str | None = None,
+    cpus_per_trial: float = 1.0,
+) -> Backend:
+    """The backend called ``name`` (``local`` or ``ray``), checking its options."""
+    if name == "local":
+        if address is not None:
+            raise UserError("--address is for --backend ray")
+        return LocalBackend(workers=workers, threads=max(1, int(cpus_per_trial)))
+    if name == "ray":
+        return RayBackend(address=address, cpus_per_trial=cpus_per_trial, workers=workers)
+    raise UserError(f"unknown backend {name!r}; choose one of {', '.join(BACKENDS)}")

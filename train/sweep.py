@@ -1,0 +1,321 @@
+"""Run a sweep: every trial trains (``train.run``) then evaluates (``eval.evaluate``).
+
+Layout of a sweep folder ``OUT/<name>/``::
+
+    sweep.yaml                   the sweep file as given
+    summary.csv, summary.json    one row per trial (+ mean/std over seeds per grid point)
+    returns.png, learning_curves.png
+    trials/<trial_id>/
+        trial.json               the trial's grid values, seed, resolved config, eval settings
+        run/                     the training run folder (config.yaml, models/, eval/ ...)
+        result.json              status ok|failed, wall time, final training return, eval summary
+        error.txt                message and traceback of a failed trial
+
+Rerunning the same sweep skips trials whose ``result.json`` says ``ok``, reruns failed and
+missing ones, and resumes a trial interrupted mid-training from its run's checkpoint. A trial
+that fails is recorded and does not stop the others. The trial function is injectable
+(``trial_fn``) so the bookkeeping can be tested without training.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import os
+import shutil
+import time
+import traceback
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from dronesearch.config import ExperimentConfig
+from dronesearch.errors import UserError
+from train.backends import Backend
+from train.sweep_spec import Sweep
+
+TRIALS_DIR = "trials"
+RUN_DIR = "run"
+RESULT_FILE = "result.json"
+ERROR_FILE = "error.txt"
+TRIAL_FILE = "trial.json"
+FINAL_FRACTION = 0.1
+"""``final_train_return`` averages the team return of the last 10% of training episodes."""
+
+
+@dataclass(frozen=True)
+class TrialTask:
+    """What a worker needs to run one trial (plain data, picklable)."""
+
+    trial_id: str
+    trial_dir: Path
+    config: dict[str, Any]
+    """Resolved ``ExperimentConfig.to_dict()``."""
+    params: dict[str, Any]
+    seed: int
+    eval: dict[str, Any]
+    """``SweepEval`` as a dict: enabled, episodes, policies, seed, deterministic."""
+    command: list[str] = field(default_factory=list)
+    """A command line that reruns just this trial (written to the run's command.txt)."""
+
+
+TrialFn = Callable[[TrialTask], dict[str, Any]]
+"""Runs one trial and returns its metrics (``final_train_return``, ``eval``, ...); raises on
+failure. ``execute_trial`` adds the bookkeeping around it."""
+
+
+@dataclass
+class SweepOutcome:
+    """What ``run_sweep`` did."""
+
+    sweep_dir: Path
+    results: dict[str, dict[str, Any]]
+    """Trial id -> result (the contents of its result.json), in trial order."""
+    ran: list[str]
+    skipped: list[str]
+
+    @property
+    def failed(self) -> list[str]:
+        """Ids of trials whose status is not ok."""
+        return [k for k, r in self.results.items() if r.get("status") != "ok"]
+
+
+def tasks_for(sweep: Sweep, sweep_dir: Path) -> list[TrialTask]:
+    """One task per trial of ``sweep``, with its folder under ``sweep_dir/trials``."""
+    evaluation = sweep.spec.eval.model_dump()
+    return [
+        TrialTask(
+            trial_id=t.trial_id,
+            trial_dir=sweep_dir / TRIALS_DIR / t.trial_id,
+            config=t.config.to_dict(),
+            params=t.params,
+            seed=t.seed,
+            eval=evaluation,
+            command=["dronesearch", "sweep", str(sweep.path), "--only", t.trial_id],
+        )
+        for t in sweep.trials
+    ]
+
+
+def trial_state(task: TrialTask) -> str:
+    """``done`` (result ok), ``failed``, ``resume`` (has a checkpoint) or ``new``."""
+    result = read_json(task.trial_dir / RESULT_FILE)
+    if result is not None and result.get("status") == "ok":
+        return "done"
+    if has_checkpoint(task.trial_dir / RUN_DIR):
+        return "resume"
+    return "failed" if result is not None else "new"
+
+
+def run_sweep(
+    sweep: Sweep,
+    out: Path,
+    backend: Backend,
+    trial_fn: TrialFn | None = None,
+    only: Callable[[str], bool] | None = None,
+    log: Callable[[str], None] = print,
+) -> SweepOutcome:
+    """Run the trials of ``sweep`` not yet done into ``out/<name>`` and write the summary."""
+    from train.sweep_report import write_report  # lazy import: matplotlib is slow to import
+
+    sweep_dir = Path(out) / sweep.spec.name
+    tasks = [t for t in tasks_for(sweep, sweep_dir) if only is None or only(t.trial_id)]
+    if not tasks:
+        raise UserError(f"no trial of {sweep.path} matches --only")
+    check_stale(tasks)
+    (sweep_dir / TRIALS_DIR).mkdir(parents=True, exist_ok=True)
+    (sweep_dir / "sweep.yaml").write_text(sweep.text)
+
+    results: dict[str, dict[str, Any]] = {}
+    skipped = [t.trial_id for t in tasks if trial_state(t) == "done"]
+    for trial_id in skipped:
+        results[trial_id] = read_json(sweep_dir / TRIALS_DIR / trial_id / RESULT_FILE) or {}
+    pending = [t for t in tasks if t.trial_id not in results]
+    log(
+        f"sweep {sweep.spec.name}: {len(tasks)} trials, {len(skipped)} already done, "
+        f"{len(pending)} to run on the {backend.name} backend -> {sweep_dir}"
+    )
+    fn = functools.partial(execute_trial, trial_fn=trial_fn or train_and_evaluate)
+    ran: list[str] = []
+    try:
+        for task, outcome in backend.run(fn, pending):
+            if isinstance(outcome, BaseException):  # the worker process itself died
+                outcome = record_failure(task, outcome, wall_time_s=float("nan"))
+            results[task.trial_id] = outcome
+            ran.append(task.trial_id)
+            log(f"[{len(ran)}/{len(pending)}] {_one_line(outcome)}")
+    finally:
+        ordered = {t.trial_id: results[t.trial_id] for t in tasks if t.trial_id in results}
+        write_report(sweep, sweep_dir, ordered)
+    outcome_ = SweepOutcome(sweep_dir=sweep_dir, results=ordered, ran=ran, skipped=skipped)
+    log(
+        f"sweep {sweep.spec.name}: {len(ordered) - len(outcome_.failed)} ok, "
+        f"{len(outcome_.failed)} failed; summary in {sweep_dir / 'summary.csv'}"
+    )
+    return outcome_
+
+
+def check_stale(tasks: list[TrialTask]) -> None:
+    """Refuse to mix results: an existing trial folder must have been run with the same config."""
+    stale = []
+    for task in tasks:
+        old = read_json(task.trial_dir / TRIAL_FILE)
+        if old is not None and old.get("config") != _plain(task.config):
+            diff = _diff_keys(old.get("config") or {}, _plain(task.config))
+            stale.append(f"{task.trial_id} (differs in {', '.join(diff[:3]) or 'config'})")
+    if stale:
+        raise UserError(
+            f"{tasks[0].trial_dir.parent} holds trials run with another config: "
+            f"{'; '.join(stale[:5])}. Use another --out, or delete those trial folders."
+        )
+
+
+def execute_trial(task: TrialTask, trial_fn: TrialFn) -> dict[str, Any]:
+    """Run one trial in a worker: record its config, time it, catch and record any error."""
+    task.trial_dir.mkdir(parents=True, exist_ok=True)
+    for name in (RESULT_FILE, ERROR_FILE):
+        (task.trial_dir / name).unlink(missing_ok=True)
+    trial_info = {k: v for k, v in asdict(task).items() if k != "trial_dir"}
+    write_json(task.trial_dir / TRIAL_FILE, trial_info)
+    start = time.perf_counter()
+    try:
+        metrics = trial_fn(task)
+    except Exception as exc:  # a failing trial must not stop the sweep
+        return record_failure(task, exc, wall_time_s=time.perf_counter() - start)
+    result = _base_result(task, "ok", time.perf_counter() - start)
+    result.update(metrics)
+    write_json(task.trial_dir / RESULT_FILE, result)
+    return result
+
+
+def record_failure(task: TrialTask, exc: BaseException, wall_time_s: float) -> dict[str, Any]:
+    """Write ``error.txt`` (message and traceback) and a failed ``result.json``."""
+    task.trial_dir.mkdir(parents=True, exist_ok=True)
+    message = f"{type(exc).__name__}: {exc}"
+    trace = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+    (task.trial_dir / ERROR_FILE).write_text(f"{message}\n\n{trace}")
+    result = _base_result(task, "failed", wall_time_s)
+    result["error"] = message
+    write_json(task.trial_dir / RESULT_FILE, result)
+    return result
+
+
+def train_and_evaluate(task: TrialTask) -> dict[str, Any]:
+    """The real trial: train (or resume, or reuse a finished run), then evaluate."""
+    from train.run import resume_run, train_run  # lazy import: heavy imports, worker only
+
+    cfg = ExperimentConfig.model_validate(task.config)
+    run_dir = task.trial_dir / RUN_DIR
+    if training_finished(run_dir):
+        pass  # only the evaluation is missing (it failed or was interrupted)
+    elif has_checkpoint(run_dir):
+        resume_run(run_dir, progress=False)
+    else:
+        if run_dir.exists():  # started but killed before its first checkpoint
+            shutil.rmtree(run_dir)
+        train_run(cfg, run_dir=run_dir, progress=False, command=task.command)
+    metrics: dict[str, Any] = {"run_dir": str(run_dir), **training_summary(run_dir)}
+    if task.eval.get("enabled", True):
+        from eval.evaluate import evaluate_run
+
+        metrics["eval"] = evaluate_run(
+            run_dir,
+            policies=task.eval.get("policies"),
+            episodes=task.eval.get("episodes"),
+            seed=task.eval.get("seed"),
+            deterministic=task.eval.get("deterministic"),
+            write=True,
+        )
+    return _plain(metrics)
+
+
+def training_finished(run_dir: Path) -> bool:
+    """The run wrote its end-of-training summary."""
+    return (run_dir / "summary.json").is_file()
+
+
+def has_checkpoint(run_dir: Path) -> bool:
+    """The run left at least one checkpoint to resume from."""
+    ckpt = run_dir / "checkpoints"
+    return ckpt.is_dir() and any(ckpt.iterdir())
+
+
+def training_summary(run_dir: Path) -> dict[str, Any]:
+    """Episodes trained and the mean team return of the last 10% of them (metrics.jsonl)."""
+    returns = [float(row["team_return"]) for row in read_metrics(run_dir) if "team_return" in row]
+    if not returns:
+        return {"train_episodes": 0, "final_train_return": None}
+    k = max(1, round(len(returns) * FINAL_FRACTION))
+    return {"train_episodes": len(returns), "final_train_return": sum(returns[-k:]) / k}
+
+
+def read_metrics(run_dir: Path) -> list[dict[str, Any]]:
+    """The per-episode rows of ``run_dir/metrics.jsonl`` (empty if there is none)."""
+    path = run_dir / "metrics.jsonl"
+    if not path.is_file():
+        return []
+    rows = []
+    for line in path.read_text().splitlines():
+        try:
+            rows.append(json.loads(line))
+        except json.JSONDecodeError:  # a line cut short by a kill
+            continue
+    return rows
+
+
+def read_json(path: Path) -> dict[str, Any] | None:
+    """A JSON object from ``path``, or ``None`` if it is missing or unreadable."""
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError):
+        return None
+    return data if isinstance(data, dict) else None
+
+
+def write_json(path: Path, data: Any) -> None:
+    """Write JSON atomically (a killed worker never leaves half a result file)."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(_plain(data), indent=2, allow_nan=True) + "\n")
+    os.replace(tmp, path)
+
+
+def _base_result(task: TrialTask, status: str, wall_time_s: float) -> dict[str, Any]:
+    return {
+        "trial_id": task.trial_id,
+        "params": task.params,
+        "seed": task.seed,
+        "status": status,
+        "wall_time_s": wall_time_s,
+    }
+
+
+def _plain(data: Any) -> Any:
+    """JSON-ready copy: numpy scalars and arrays to Python, paths and tuples to str and list."""
+    return json.loads(json.dumps(data, default=_default))
+
+
+def _default(obj: Any) -> Any:
+    if hasattr(obj, "tolist"):
+        return obj.tolist()
+    return str(obj)
+
+
+def _diff_keys(a: Any, b: Any, prefix: str = "") -> list[str]:
+    if isinstance(a, dict) and isinstance(b, dict):
+        out: list[str] = []
+        for key in sorted(set(a) | set(b)):
+            out += _diff_keys(a.get(key), b.get(key), f"{prefix}{key}.")
+        return out
+    return [] if a == b else [prefix.rstrip(".")]
+
+
+def _one_line(result: dict[str, Any]) -> str:
+    text = (
+        f"{result.get('trial_id')}: {result.get('status')} in {result.get('wall_time_s', 0):.1f} s"
+    )
+    if result.get("status") != "ok":
+        return f"{text} ({result.get('error')})"
+    if result.get("final_train_return") is not None:
+        text += f", final training return {result['final_train_return']:.1f}"
+    return text

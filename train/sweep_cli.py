@@ -1,0 +1,114 @@
+"""``dronesearch sweep SWEEP.yaml``: run a grid of train+eval trials, locally or on Ray.
+
+Exit status: 0 when every trial is ok, 1 when some failed (they are in the summary with
+their errors; rerun to retry them), 2 for a bad sweep file or flag (nothing ran).
+"""
+
+from __future__ import annotations
+
+import argparse
+import fnmatch
+from collections.abc import Callable
+from pathlib import Path
+
+from train.backends import BACKENDS, make_backend
+from train.sweep import tasks_for, trial_state
+from train.sweep_spec import Sweep, load_sweep
+
+EPILOG = """\
+A sweep file names a base config, a grid of key paths and values (cartesian product),
+fixed overrides and seeds; see configs/sweeps/ and docs/REPRODUCTION.md. The sweep folder
+OUT/<name>/ holds one folder per trial, summary.csv, summary.json and plots. Rerunning the
+same command skips finished trials, retries failed ones and resumes interrupted ones.
+Exit status: 0 all trials ok, 1 some failed, 2 bad sweep file or flag.
+"""
+
+
+def build_parser(prog: str) -> argparse.ArgumentParser:
+    """Arguments of ``dronesearch sweep``."""
+    parser = argparse.ArgumentParser(
+        prog=prog,
+        description="Run a grid of train+evaluate trials over seeds (local processes or Ray).",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("sweep", type=Path, help="sweep file (YAML)")
+    parser.add_argument(
+        "--backend", choices=BACKENDS, default="local", help="where trials run (default: local)"
+    )
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="parallel trials on this machine (default: the number of cores)",
+    )
+    parser.add_argument(
+        "--address",
+        default=None,
+        help="Ray cluster address, e.g. ray://head:10001 or auto (default: start a local Ray)",
+    )
+    parser.add_argument(
+        "--cpus-per-trial",
+        type=float,
+        default=1.0,
+        help="CPUs (and torch threads) each trial gets (default: 1)",
+    )
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=Path("sweeps"),
+        help="parent of the sweep folder (default: sweeps/)",
+    )
+    parser.add_argument(
+        "--only",
+        metavar="PATTERN",
+        action="append",
+        default=None,
+        help="run only trials whose id matches this glob (repeatable), e.g. 'n_drones=3__*'",
+    )
+    parser.add_argument(
+        "--dry-run",
+        action="store_true",
+        help="validate the sweep, list its trials and their state, run nothing",
+    )
+    return parser
+
+
+def main(argv: list[str], prog: str = "dronesearch sweep") -> int:
+    """Run the command; returns the exit status."""
+    args = build_parser(prog).parse_args(argv)
+    sweep = load_sweep(args.sweep)  # ConfigError (exit 2) before anything runs
+
+    def only(trial_id: str) -> bool:
+        return args.only is None or any(fnmatch.fnmatchcase(trial_id, p) for p in args.only)
+
+    if args.dry_run:
+        print_plan(sweep, args.out, only)
+        return 0
+    backend = make_backend(
+        args.backend, workers=args.workers, address=args.address, cpus_per_trial=args.cpus_per_trial
+    )
+    from train.sweep import run_sweep
+
+    outcome = run_sweep(sweep, args.out, backend, only=only)
+    return 1 if outcome.failed else 0
+
+
+def print_plan(sweep: Sweep, out: Path, only: Callable[[str], bool] | None = None) -> None:
+    """Print every trial with its state (new, done, failed, resume) and the grid."""
+    sweep_dir = out / sweep.spec.name
+    tasks = [t for t in tasks_for(sweep, sweep_dir) if only is None or only(t.trial_id)]
+    states = [trial_state(t) for t in tasks]
+    width = max((len(t.trial_id) for t in tasks), default=8)
+    print(f"sweep {sweep.spec.name} -> {sweep_dir}: {len(tasks)} trials (all configs valid)")
+    if sweep.spec.description:
+        print(f"  {sweep.spec.description.strip()}")
+    for key, values in sweep.spec.grid.items():
+        print(f"  grid {key}: {values}")
+    for key, value in sweep.spec.overrides.items():
+        print(f"  override {key}: {value}")
+    print(f"  seeds: {sweep.spec.seeds}")
+    for task, state in zip(tasks, states, strict=True):
+        print(f"  {task.trial_id:<{width}}  {state}")
+    counts = {s: states.count(s) for s in ("new", "resume", "failed", "done")}
+    print("  " + ", ".join(f"{n} {s}" for s, n in counts.items()))

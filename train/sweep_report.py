@@ -1,0 +1,236 @@
+"""The sweep's summary table (CSV + JSON) and plots (matplotlib PNG).
+
+``summary.csv`` has one row per trial: trial id, one column per grid key path, seed, status,
+wall time, episodes trained, final training return, then every scalar of the evaluation
+summary as ``eval.<policy>.<metric>``, and the error of a failed trial. ``summary.json``
+holds the same rows plus ``groups``: mean, std (sample, ddof=1) and count over the seeds of
+each grid point, for every numeric column, over the trials with status ok.
+
+``returns.png``: per grid point, mean +/- std over seeds of the learned team's evaluation
+return, the baselines' and the final training return. ``learning_curves.png``: per grid
+point, the team return per training episode (moving average), mean +/- std over seeds.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from train.sweep import RUN_DIR, TRIALS_DIR, read_metrics
+from train.sweep_spec import Sweep
+
+FIXED_COLUMNS = (
+    "trial_id",
+    "seed",
+    "status",
+    "wall_time_s",
+    "train_episodes",
+    "final_train_return",
+)
+RETURN_METRICS = ("team_return_mean", "mean_team_return", "team_return.mean", "team_return")
+"""Names the evaluation summary may give a policy's mean team return, in order of preference."""
+CURVE_WINDOW = 20
+"""Episodes in the moving average of the learning curves."""
+
+
+def write_report(sweep: Sweep, sweep_dir: Path, results: dict[str, dict[str, Any]]) -> None:
+    """Write summary.csv, summary.json and the plots for the trials in ``results``."""
+    keys = list(sweep.spec.grid)
+    rows = [summary_row(r, keys) for r in results.values()]
+    columns = _columns(rows, keys)
+    with (sweep_dir / "summary.csv").open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=columns, extrasaction="ignore")
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({k: _cell(row.get(k)) for k in columns})
+    groups = group_rows(rows, keys)
+    summary = {
+        "sweep": sweep.spec.name,
+        "description": sweep.spec.description,
+        "grid": keys,
+        "seeds": sweep.spec.seeds,
+        "columns": columns,
+        "trials": rows,
+        "groups": groups,
+    }
+    (sweep_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
+    if any(r["status"] == "ok" for r in rows):
+        plot_returns(groups, keys, sweep_dir / "returns.png", title=sweep.spec.name)
+        plot_learning_curves(sweep, sweep_dir, results, sweep_dir / "learning_curves.png")
+
+
+def summary_row(result: dict[str, Any], keys: list[str]) -> dict[str, Any]:
+    """One flat row of the summary table from a trial's result."""
+    params = result.get("params") or {}
+    row: dict[str, Any] = {k: result.get(k) for k in FIXED_COLUMNS}
+    row.update({k: params.get(k) for k in keys})
+    for name, value in _flatten(result.get("eval") or {}, "eval").items():
+        row[name] = value
+    row["error"] = result.get("error")
+    return row
+
+
+def group_rows(rows: list[dict[str, Any]], keys: list[str]) -> list[dict[str, Any]]:
+    """Mean, std and count over seeds of every numeric column, per grid point (ok trials)."""
+    by_point: dict[str, list[dict[str, Any]]] = {}
+    for row in rows:
+        if row["status"] == "ok":
+            point = json.dumps({k: row.get(k) for k in keys}, sort_keys=True)
+            by_point.setdefault(point, []).append(row)
+    groups = []
+    skip = {"seed", *keys}
+    for point, members in by_point.items():
+        group: dict[str, Any] = {"params": json.loads(point), "n": len(members)}
+        names = [k for k in members[0] if k not in skip]
+        for name in names:
+            values = [m.get(name) for m in members]
+            if all(_is_number(v) for v in values):
+                arr = np.asarray(values, dtype=float)
+                std = float(arr.std(ddof=1)) if len(arr) > 1 else 0.0
+                group[name] = {"mean": float(arr.mean()), "std": std}
+        groups.append(group)
+    return groups
+
+
+def return_metric(flat: dict[str, Any], policy: str) -> str | None:
+    """The column holding ``policy``'s mean evaluation team return, if any."""
+    for metric in RETURN_METRICS:
+        name = f"eval.{policy}.{metric}"
+        if name in flat:
+            return name
+    return None
+
+
+def plot_returns(groups: list[dict[str, Any]], keys: list[str], path: Path, title: str) -> None:
+    """Mean +/- std over seeds of the team return per grid point, one series per policy."""
+    from matplotlib.figure import Figure
+
+    if not groups:
+        return
+    policies = _policies(groups)
+    series: list[tuple[str, str]] = []
+    for policy in policies:
+        col = return_metric(groups[0], policy)
+        if col is not None:
+            series.append((f"{policy} (eval)", col))
+    series.append(("learned (training, final)", "final_train_return"))
+    numeric = len(keys) == 1 and all(_is_number(g["params"][keys[0]]) for g in groups)
+    if numeric:
+        groups = sorted(groups, key=lambda g: float(g["params"][keys[0]]))
+        xs = np.array([float(g["params"][keys[0]]) for g in groups])
+    else:
+        xs = np.arange(len(groups), dtype=float)
+    fig = Figure(figsize=(max(6.0, 1.2 * len(groups) + 3), 4.2), tight_layout=True)
+    ax = fig.subplots()
+    width = 0.0 if numeric else 0.8 / max(1, len(series))
+    for i, (label, col) in enumerate(series):
+        stats = [g.get(col) for g in groups]
+        if all(s is None for s in stats):
+            continue
+        mean = np.array([s["mean"] if s else np.nan for s in stats])
+        std = np.array([s["std"] if s else np.nan for s in stats])
+        offset = (i - (len(series) - 1) / 2) * width
+        ax.errorbar(xs + offset, mean, yerr=std, marker="o", capsize=3, label=label,
+                    linestyle="-" if numeric else "none")  # fmt: skip
+    if numeric:
+        ax.set_xlabel(keys[0])
+        ax.set_xticks(xs)
+    else:
+        ax.set_xticks(xs, [_point_label(g["params"]) or "all" for g in groups], fontsize=8)
+    n = max(g["n"] for g in groups)
+    ax.set_ylabel(f"team return (mean +/- std over up to {n} seeds)")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.savefig(path, dpi=110)
+
+
+def plot_learning_curves(
+    sweep: Sweep, sweep_dir: Path, results: dict[str, dict[str, Any]], path: Path
+) -> None:
+    """Team return per training episode, moving average, mean +/- std over seeds per point."""
+    from matplotlib.figure import Figure
+
+    curves: dict[str, list[np.ndarray]] = {}
+    for trial_id, result in results.items():
+        if result.get("status") != "ok":
+            continue
+        rows = read_metrics(sweep_dir / TRIALS_DIR / trial_id / RUN_DIR)
+        returns = np.array([r["team_return"] for r in rows if "team_return" in r], dtype=float)
+        if len(returns):
+            label = _point_label(result.get("params") or {}) or sweep.spec.name
+            curves.setdefault(label, []).append(_moving_average(returns, CURVE_WINDOW))
+    if not curves:
+        return
+    fig = Figure(figsize=(7.5, 4.2), tight_layout=True)
+    ax = fig.subplots()
+    for label, runs in curves.items():
+        length = min(len(r) for r in runs)  # episodes reached by every seed
+        stack = np.stack([r[:length] for r in runs])
+        mean, std = stack.mean(axis=0), stack.std(axis=0)
+        episodes = np.arange(1, length + 1)
+        (line,) = ax.plot(episodes, mean, label=f"{label} ({len(runs)} seeds)")
+        ax.fill_between(episodes, mean - std, mean + std, color=line.get_color(), alpha=0.2)
+    ax.set_xlabel("training episode")
+    ax.set_ylabel(f"team return ({CURVE_WINDOW}-episode moving average)")
+    ax.set_title(f"{sweep.spec.name}: learning curves, mean +/- std over seeds")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.savefig(path, dpi=110)
+
+
+def _moving_average(x: np.ndarray, window: int) -> np.ndarray:
+    """Trailing mean over up to ``window`` values (shorter at the start)."""
+    csum = np.cumsum(np.insert(x, 0, 0.0))
+    idx = np.arange(1, len(x) + 1)
+    lo = np.maximum(0, idx - window)
+    return np.asarray((csum[idx] - csum[lo]) / (idx - lo))
+
+
+def _policies(groups: list[dict[str, Any]]) -> list[str]:
+    names: list[str] = []
+    for col in groups[0]:
+        if col.startswith("eval."):
+            policy = col.split(".")[1]
+            if policy not in names:
+                names.append(policy)
+    return names
+
+
+def _point_label(params: dict[str, Any]) -> str:
+    return ", ".join(f"{k.rsplit('.', 1)[-1]}={_cell(v)}" for k, v in params.items())
+
+
+def _flatten(data: Any, prefix: str) -> dict[str, Any]:
+    """Scalars of a nested dict as ``prefix.a.b`` (lists and strings are left out)."""
+    out: dict[str, Any] = {}
+    if isinstance(data, dict):
+        for key, value in data.items():
+            out.update(_flatten(value, f"{prefix}.{key}"))
+    elif _is_number(data):
+        out[prefix] = data
+    return out
+
+
+def _columns(rows: list[dict[str, Any]], keys: list[str]) -> list[str]:
+    columns = ["trial_id", *keys, *FIXED_COLUMNS[1:]]
+    for row in rows:
+        columns += [k for k in row if k.startswith("eval.") and k not in columns]
+    return [*columns, "error"]
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _cell(value: Any) -> Any:
+    if isinstance(value, list):
+        return "+".join(str(v) for v in value)
+    if isinstance(value, dict):
+        return json.dumps(value, sort_keys=True)
+    return value
