@@ -119,15 +119,15 @@ def render_world(
     pos, yaw, operative = world.pos[index], world.yaw[index], world.operative[index]
     rng_px = cfg.camera.range_m * s
     half_fov = cfg.camera.fov_deg / 2
-    for i in np.nonzero(operative)[0]:
-        cx, cy = px(*pos[i])
+    for d in np.nonzero(operative)[0]:
+        cx, cy = px(*pos[d])
         box = (cx - rng_px, cy - rng_px, cx + rng_px, cy + rng_px)
         if half_fov >= 180:
             over.ellipse(box, fill=YELLOW_RGBA)
         else:
             # Pillow measures angles clockwise from east in image coordinates (y down), so a
             # world angle (counterclockwise, y up) is negated.
-            centre = -math.degrees(float(yaw[i]))
+            centre = -math.degrees(float(yaw[d]))
             over.pieslice(box, centre - half_fov, centre + half_fov, fill=YELLOW_RGBA)
     # The camera sees past the walls, but the frame shows only the area.
     inside = (_PAD_PX, _PAD_PX, _PAD_PX + math.ceil(area_w), _PAD_PX + math.ceil(area_h))

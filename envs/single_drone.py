@@ -26,7 +26,7 @@ class RandomTeammate:
 
     def __call__(self, obs: np.ndarray, episode_start: np.ndarray) -> np.ndarray:
         """One random action per world: (B, D), (B,) -> (B,)."""
-        return self.env.np_random.integers(0, N_ACTIONS, size=obs.shape[0])
+        return np.asarray(self.env.np_random.integers(0, N_ACTIONS, size=obs.shape[0]))
 
 
 class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
