@@ -204,7 +204,9 @@ class HumanViewer:
         import matplotlib.pyplot as plt  # imported lazily: only human mode needs pyplot
 
         if self._fig is None or not plt.fignum_exists(self._fig.number):
-            self._fig, ax = plt.subplots(num=self.title)
+            self._fig, ax = plt.subplots()  # a new figure per viewer, never a shared one
+            if self._fig.canvas.manager is not None:
+                self._fig.canvas.manager.set_window_title(self.title)
             ax.set_axis_off()
             self._image = ax.imshow(frame)
             self._fig.tight_layout()

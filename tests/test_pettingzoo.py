@@ -110,7 +110,8 @@ def test_crashed_drone_leaves_agents_and_never_returns():
     assert crash_step is not None and crash_step >= 2  # starts 3 m from the west wall
     assert "drone_0" not in e.agents and e.agents == ["drone_1", "drone_2"]
     while e.agents:
-        obs, rew, term, trunc, info = e.step(dict.fromkeys(e.agents, 4))
+        # An action for the crashed drone is ignored, as PettingZoo wrappers may send one.
+        obs, rew, term, trunc, info = e.step({**dict.fromkeys(e.agents, 4), "drone_0": 1})
         assert "drone_0" not in e.agents
         assert "drone_0" not in obs and "drone_0" not in rew and "drone_0" not in info
     assert all(trunc.values())  # the others hovered until the step limit
