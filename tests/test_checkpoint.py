@@ -19,6 +19,7 @@ from dronesearch.config import load_config
 from dronesearch.errors import UserError
 from train import checkpoint as ckpt
 from train import run as run_mod
+from train.errors import TrainingDivergedError
 from train.metrics import read_metrics
 
 SMOKE = Path(__file__).resolve().parent.parent / "configs" / "smoke.yaml"
@@ -177,7 +178,7 @@ def test_nonfinite_stops_and_keeps_last_good_checkpoint(
 
     monkeypatch.setattr(_FakeCoordinator, "train_iteration", poisoned)
     cfg = _cfg(total_steps=2000, checkpoint_every_steps=256)
-    with pytest.raises(run_mod.TrainingDivergedError, match="drone_1: value loss is nan") as info:
+    with pytest.raises(TrainingDivergedError, match="drone_1: value loss is nan") as info:
         run_mod.train_run(cfg, run_dir=tmp_path / "nan", progress=False)
     assert "ckpt_000000000512.pkl" in str(info.value)
     names = [p.name for p in ckpt.list_checkpoints(tmp_path / "nan" / "checkpoints")]

@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 from dronesearch.errors import UserError
+from train.errors import TrainingInterruptedError
 
 
 def build_parser(prog: str) -> argparse.ArgumentParser:
@@ -42,8 +43,8 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
 def main(argv: list[str], prog: str = "dronesearch train") -> int:
     """Run the command; returns the exit status."""
     args = build_parser(prog).parse_args(argv)
-    from train.run import TrainingInterruptedError, resume_run, train_run
-    from train.summary import format_summary
+    # train.run (torch, SB3) is imported only once the input checked out, so a bad config
+    # or flag is reported at once.
 
     command = ["dronesearch", "train", *argv]
     try:
@@ -61,6 +62,8 @@ def main(argv: list[str], prog: str = "dronesearch train") -> int:
                     "--resume continues a run with its own config; it takes no "
                     f"{', '.join(given)}. To train with another config, start a new run."
                 )
+            from train.run import resume_run
+
             run_dir = resume_run(args.resume, progress=not args.no_progress, command=command)
         else:
             if args.config is None:
@@ -71,6 +74,8 @@ def main(argv: list[str], prog: str = "dronesearch train") -> int:
                 [f"seed={args.seed}"] if args.seed is not None else []
             )
             cfg = load_config(args.config, overrides)
+            from train.run import train_run
+
             run_dir = train_run(
                 cfg, args.out or Path("runs"), progress=not args.no_progress, command=command
             )
@@ -81,5 +86,7 @@ def main(argv: list[str], prog: str = "dronesearch train") -> int:
         print(f"{prog}: interrupted", file=sys.stderr)
         return 130
     summary = json.loads((run_dir / "summary.json").read_text())
+    from train.summary import format_summary
+
     print(format_summary(summary))
     return 0

@@ -37,28 +37,9 @@ from dronesearch.config import ExperimentConfig, validate_config
 from dronesearch.errors import ConfigError, UserError
 from train import checkpoint as ckpt
 from train import rundir
+from train.errors import TrainingDivergedError, TrainingInterruptedError
 from train.metrics import METRIC_KEYS, MetricsLog, TeamBoard
 from train.summary import quick_eval
-
-
-class TrainingInterruptedError(Exception):
-    """Ctrl-C stopped the run; ``checkpoint`` is where it can resume from (or None)."""
-
-    def __init__(self, run_dir: Path, checkpoint: Path | None, saved: bool) -> None:
-        self.run_dir, self.checkpoint, self.saved = run_dir, checkpoint, saved
-        if checkpoint is None:
-            msg = f"interrupted before the first checkpoint; {run_dir} cannot be resumed"
-        else:
-            what = "saved a checkpoint" if saved else "kept the last checkpoint"
-            msg = (
-                f"interrupted: {what} ({checkpoint.name}).\n"
-                f"Resume with: dronesearch train --resume {run_dir}"
-            )
-        super().__init__(msg)
-
-
-class TrainingDivergedError(UserError):
-    """A loss or an observation became NaN or infinite; the last good checkpoint is kept."""
 
 
 @dataclass
