@@ -13,11 +13,20 @@ an episode of its own. A learner must mask those slots (``agents.masked`` does).
 world then resets, the view reports a silent ``done`` (no ``episode`` info) so the next
 observation starts a fresh episode.
 
+``TeamVecEnv`` concatenates several drone views into one ``VecEnv`` of B x N slots
+(drone-major: slot ``k * B + b`` is the k-th view's drone in world b), so a single model can
+act for and learn from every drone (parameter sharing, a comparison to independent learners).
+
+``LockstepWorld.state_dict()``/``load_state_dict()`` capture the world, its random streams and
+every view's bookkeeping, for an exact resume.
+
 This module uses SB3's ``VecEnv`` *interface* only; it knows nothing of learners.
 """
 
 from __future__ import annotations
 
+import copy
+import pickle
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -107,6 +116,56 @@ class LockstepWorld:
         self._tick += 1
         return self.last
 
+    def state_dict(self) -> dict[str, Any]:
+        """Everything needed to continue exactly, as a deep copy.
+
+        The world's arrays and random streams, the last step, every view's counters, and the
+        teammates if they pickle (a teammate with a generator of its own must pickle for an
+        exact resume; a plain function needs none).
+        """
+        try:
+            teammates: bytes | None = pickle.dumps(self.teammates)
+        except (pickle.PicklingError, AttributeError, TypeError):
+            teammates = None
+        return copy.deepcopy(
+            {
+                "world": {k: v for k, v in vars(self.world).items() if k != "cfg"},
+                "obs": self.obs,
+                "episode_start": self.episode_start,
+                "last": self.last,
+                "pending": self._pending,
+                "tick": self._tick,
+                "generation": self._generation,
+                "views": [v.state_dict() for v in self.views],
+                "teammates": teammates,
+            }
+        )
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore a ``state_dict`` taken from a joint world of the same shape."""
+        state = copy.deepcopy(state)
+        if len(state["views"]) != len(self.views):
+            raise ValueError(
+                f"state has {len(state['views'])} drone views, this world {len(self.views)}"
+            )
+        world = state["world"]
+        if world["pos"].shape != self.world.pos.shape:
+            raise ValueError(
+                f"state is of (worlds, drones) {world['pos'].shape[:2]}, this world "
+                f"{self.world.pos.shape[:2]}"
+            )
+        self.world.__dict__.update(world)
+        self.obs = state["obs"]
+        self.episode_start = state["episode_start"]
+        self.last = state["last"]
+        self._pending = state["pending"]
+        self._tick = state["tick"]
+        self._generation = state["generation"]
+        for view, vs in zip(self.views, state["views"], strict=True):
+            view.load_state_dict(vs)
+        if state["teammates"] is not None:
+            self.teammates = pickle.loads(state["teammates"])
+
     def reset_for(self, generation: int) -> int:
         """Reset all worlds unless another view already did in this round; returns the round."""
         if generation == self._generation:
@@ -134,6 +193,22 @@ class DroneVecEnv(VecEnv):
     def active(self) -> np.ndarray:
         """(B,) this drone is operative in the current step of each world (not masked)."""
         return self.joint.world.operative[:, self.drone].copy()
+
+    def state_dict(self) -> dict[str, Any]:
+        """This view's counters (its episode return and length so far, its step)."""
+        return {
+            "tick": self._tick,
+            "generation": self._generation,
+            "ep_return": self._ep_return.copy(),
+            "ep_length": self._ep_length.copy(),
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore ``state_dict``."""
+        self._tick = state["tick"]
+        self._generation = state["generation"]
+        self._ep_return = state["ep_return"].copy()
+        self._ep_length = state["ep_length"].copy()
 
     def reset(self) -> np.ndarray:
         """Observations (B, D) of a fresh episode in every world."""
@@ -178,6 +253,8 @@ class DroneVecEnv(VecEnv):
 
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
         """Attribute of the shared world, once per selected world."""
+        if attr_name == "render_mode":
+            return [None] * len(list(self._get_indices(indices)))
         return [getattr(self.joint.world, attr_name)] * len(list(self._get_indices(indices)))
 
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
@@ -199,4 +276,82 @@ class DroneVecEnv(VecEnv):
         self, wrapper_class: type[gym.Wrapper], indices: VecEnvIndices = None
     ) -> list[bool]:
         """Return False for every world: the worlds are not gymnasium envs."""
+        return [False] * len(list(self._get_indices(indices)))
+
+
+class TeamVecEnv(VecEnv):
+    """One ``VecEnv`` over several drone views: B x K slots, drone-major (parameter sharing).
+
+    :param views: the drone views to concatenate (same joint world).
+    """
+
+    def __init__(self, views: Sequence[DroneVecEnv]) -> None:
+        if not views:
+            raise ValueError("TeamVecEnv needs at least one drone view")
+        self.views = list(views)
+        self.n_worlds = self.views[0].num_envs
+        self.drones = [v.drone for v in self.views]
+        super().__init__(
+            self.n_worlds * len(self.views),
+            self.views[0].observation_space,
+            self.views[0].action_space,
+        )
+
+    @property
+    def active(self) -> np.ndarray:
+        """(B x K,) each slot's drone is operative in the current step of its world."""
+        return np.concatenate([v.active for v in self.views])
+
+    def reset(self) -> np.ndarray:
+        """Observations (B x K, D) of a fresh episode in every world."""
+        return np.concatenate([v.reset() for v in self.views])
+
+    def step_async(self, actions: np.ndarray) -> None:
+        """Split the (B x K,) actions over the views."""
+        a = np.asarray(actions).reshape(-1)
+        if a.shape[0] != self.num_envs:
+            raise ValueError(f"expected {self.num_envs} actions, got shape {np.shape(actions)}")
+        b = self.n_worlds
+        for k, view in enumerate(self.views):
+            view.step_async(a[k * b : (k + 1) * b])
+
+    def step_wait(self) -> VecEnvStepReturn:
+        """Every view's slice of the joint step, concatenated."""
+        parts = [v.step_wait() for v in self.views]
+        obs = np.concatenate([p[0] for p in parts])
+        rewards = np.concatenate([p[1] for p in parts])
+        dones = np.concatenate([p[2] for p in parts])
+        infos: list[dict[str, Any]] = [info for p in parts for info in p[3]]
+        return obs, rewards, dones, infos
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        """Attribute of the shared world, once per selected slot."""
+        if attr_name == "render_mode":
+            return [None] * len(list(self._get_indices(indices)))
+        return [getattr(self.views[0].joint.world, attr_name)] * len(
+            list(self._get_indices(indices))
+        )
+
+    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        """Set an attribute of the shared world."""
+        setattr(self.views[0].joint.world, attr_name, value)
+
+    def env_method(
+        self,
+        method_name: str,
+        *method_args: Any,
+        indices: VecEnvIndices = None,
+        **method_kwargs: Any,
+    ) -> list[Any]:
+        """Call a method of the shared world once per selected slot."""
+        method = getattr(self.views[0].joint.world, method_name)
+        return [method(*method_args, **method_kwargs) for _ in self._get_indices(indices)]
+
+    def env_is_wrapped(
+        self, wrapper_class: type[gym.Wrapper], indices: VecEnvIndices = None
+    ) -> list[bool]:
+        """Return False for every slot: the worlds are not gymnasium envs."""
         return [False] * len(list(self._get_indices(indices)))

@@ -1,0 +1,520 @@
+"""DA2C in lockstep: one SB3 model per drone, one loop driving SB3's internals.
+
+``model.learn()`` owns its environment loop, so independent learners in one shared world need
+a loop of their own. ``Coordinator`` replaces ``OnPolicyAlgorithm.collect_rollouts`` with
+the same call sequence (see ``../shared/SB3_NOTES.md``) run for every model at once:
+
+1. every model proposes actions from its own observations (``policy(obs)`` under
+   ``no_grad``, as SB3 does), submitted to its ``DroneVecEnv`` view;
+2. the joint world steps once (teammate drones are driven by fixed policies);
+3. each model takes its own reward (individual + shared, paper units) times
+   ``reward_scale``, optionally divided by a running return std (``normalize_reward``, as
+   SB3's ``VecNormalize``); a time-limit truncation adds ``gamma * V(terminal_obs)`` (SB3
+   issue #633), a termination or a crash does not; the transition goes to the model's own
+   ``MaskedRolloutBuffer`` with mask = "the drone was operative when it acted";
+4. after ``n_steps`` ticks every model computes returns and advantages and trains on its own
+   data only (``agents.masked``: masked slots carry no gradient).
+
+Crashed drones' slots until their world resets are masked: no gradient, no episode in the
+model's info buffer (the view reports the crash as the drone's episode end, and the world's
+later reset as a silent ``done``), no entry in reward-normaliser statistics. SB3's
+``num_timesteps``, ``_n_updates``, progress (learning-rate schedules) and ``ep_info_buffer``
+advance as in ``learn()``; callbacks are not called (none is needed).
+
+With one drone nothing is ever masked (its crash ends its world), and the loop reproduces
+``A2C.learn()`` on the drone's view (``tests/test_coordinator.py``).
+
+``sharing: shared`` trains one model on every drone's data (a ``TeamVecEnv`` over B x N
+slots): parameter sharing, a comparison to the paper's independent learners.
+
+Reproducibility: the run seed derives the world seed and each model's seed
+(``np.random.SeedSequence``); SB3 seeds the global python/numpy/torch generators when a model
+is built, so models are built in drone order, and the loop calls them in a fixed order in one
+thread. ``torch.set_num_threads`` is the caller's choice.
+
+TensorBoard: with ``tensorboard_dir``, each model's SB3 logger writes its scalars under its
+own prefix (``drone_{i}/train/...``, ``drone_{i}/rollout/...``; ``shared/...``) into one
+event file; ``summary_writer`` is that file's ``SummaryWriter``, for team scalars. The step
+axis is the model's ``num_timesteps`` (= world steps for independent learners).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import random
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch as th
+from stable_baselines3.common.logger import KVWriter, Logger, TensorBoardOutputFormat
+from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
+from stable_baselines3.common.running_mean_std import RunningMeanStd
+from stable_baselines3.common.utils import obs_as_tensor
+
+from agents.config import LearnerConfig
+from agents.factory import make_model
+from agents.masked import MaskedRolloutBuffer, NonFiniteError
+from agents.team import DronePolicy, LearnedTeam, TeamPolicy
+from envs.config import WorldConfig
+from envs.core import EPISODE_KEYS, BatchedSearchWorld, StepResult
+from envs.vec_env import DroneVecEnv, LockstepWorld, TeamVecEnv
+
+__all__ = ["Coordinator", "IterationResult", "NonFiniteError"]
+
+STATE_VERSION = 1
+
+
+@dataclass
+class IterationResult:
+    """What one ``train_iteration`` did.
+
+    ``episodes``: one dict per world episode that ended in this iteration, in paper units,
+    with the keys of ``envs.core.EPISODE_KEYS`` plus ``world``, ``tick`` (the coordinator
+    tick it ended on, 1-based), ``world_steps`` (= tick x n_worlds) and ``drone_returns``.
+    ``ticks``/``world_steps``: counts of this iteration; ``total_ticks``/``total_world_steps``:
+    since the start. ``losses``: the last update's SB3 loss scalars, keyed
+    ``drone_{i}/train/value_loss`` etc.
+    """
+
+    episodes: list[dict[str, Any]]
+    ticks: int
+    world_steps: int
+    total_ticks: int
+    total_world_steps: int
+    losses: dict[str, float] = field(default_factory=dict)
+
+
+class ReturnNormalizer:
+    """Training reward / running std of the discounted return, per SB3's ``VecNormalize``.
+
+    Only slots whose drone acted enter the statistics.
+    """
+
+    def __init__(self, n_slots: int, gamma: float, clip: float = 10.0, epsilon: float = 1e-8):
+        self.rms = RunningMeanStd(shape=())
+        self.returns = np.zeros(n_slots)
+        self.gamma, self.clip, self.epsilon = gamma, clip, epsilon
+
+    def __call__(self, rewards: np.ndarray, dones: np.ndarray, mask: np.ndarray) -> np.ndarray:
+        """Normalised rewards (float32); updates the statistics from unmasked slots."""
+        self.returns = self.returns * self.gamma + rewards
+        if mask.any():
+            self.rms.update(self.returns[mask])
+        out = np.clip(rewards / np.sqrt(self.rms.var + self.epsilon), -self.clip, self.clip)
+        self.returns[dones] = 0.0
+        return out.astype(np.float32)
+
+    def state_dict(self) -> dict[str, Any]:
+        """Statistics and running returns."""
+        r = self.rms
+        return {"mean": r.mean, "var": r.var, "count": r.count, "returns": self.returns.copy()}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore ``state_dict``."""
+        self.rms.mean, self.rms.var, self.rms.count = state["mean"], state["var"], state["count"]
+        self.returns = state["returns"].copy()
+
+
+class _PrefixedWriter(KVWriter):
+    """Writes a model's scalars into a shared writer under ``prefix`` (``drone_0/``)."""
+
+    def __init__(self, inner: KVWriter, prefix: str) -> None:
+        self.inner, self.prefix = inner, prefix
+
+    def write(
+        self, key_values: dict[str, Any], key_excluded: dict[str, tuple[str, ...]], step: int = 0
+    ) -> None:
+        p = self.prefix
+        self.inner.write(
+            {p + k: v for k, v in key_values.items()},
+            {p + k: v for k, v in key_excluded.items()},
+            step,
+        )
+
+    def close(self) -> None:
+        """The shared writer is closed by the coordinator."""
+
+
+@dataclass
+class _Learner:
+    name: str
+    model: OnPolicyAlgorithm
+    env: DroneVecEnv | TeamVecEnv
+    drones: list[int]
+    normalizer: ReturnNormalizer | None
+
+
+@contextlib.contextmanager
+def _no_distribution_validation() -> Iterator[None]:
+    """Skip torch's argument checks on distributions (about 60 us per policy call here).
+
+    Observations and losses are checked for NaN/inf by the coordinator instead.
+    """
+    previous = th.distributions.Distribution._validate_args
+    th.distributions.Distribution.set_default_validate_args(False)
+    try:
+        yield
+    finally:
+        th.distributions.Distribution.set_default_validate_args(previous)
+
+
+class Coordinator:
+    """Independent SB3 learners (one per drone) trained in lockstep; see the module docstring.
+
+    :param world: the world configuration.
+    :param learner: the learners' configuration (SB3 argument names).
+    :param n_worlds: parallel worlds B.
+    :param seed: run seed; world and model seeds derive from it.
+    :param teammates: fixed policies for some drones (they do not learn).
+    :param tensorboard_dir: where the SB3 loggers write TensorBoard scalars (None: nowhere).
+    :param log_interval: dump each model's logger every this many iterations.
+    :param total_world_steps: planned training length, for SB3's progress (schedules); None
+        keeps the progress at the start.
+    """
+
+    def __init__(
+        self,
+        world: WorldConfig,
+        learner: LearnerConfig,
+        n_worlds: int,
+        seed: int,
+        teammates: dict[int, DronePolicy] | None = None,
+        tensorboard_dir: str | None = None,
+        *,
+        log_interval: int = 10,
+        total_world_steps: int | None = None,
+    ) -> None:
+        self.world_cfg, self.learner, self.n_worlds, self.seed = world, learner, n_worlds, seed
+        self.log_interval = log_interval
+        teammates = dict(teammates or {})
+        bad = sorted(set(teammates) - set(range(world.n_drones)))
+        if bad:
+            raise ValueError(
+                f"teammates for drones {bad} but the world has {world.n_drones} drones"
+            )
+        self.learner_drones = [i for i in range(world.n_drones) if i not in teammates]
+        if not self.learner_drones:
+            raise ValueError("every drone is a fixed teammate: nothing to train")
+        world_seq, model_seq = np.random.SeedSequence(seed).spawn(2)
+        self.world_seed = int(world_seq.generate_state(1)[0])
+        sim = BatchedSearchWorld(world, n_worlds, seed=self.world_seed)
+        self.joint = LockstepWorld(sim, self.learner_drones, teammates)
+        if learner.sharing == "shared":
+            envs: list[DroneVecEnv | TeamVecEnv] = [TeamVecEnv(self.joint.views)]
+            names, groups = ["shared"], [list(self.learner_drones)]
+        else:
+            envs = list(self.joint.views)
+            names = [f"drone_{i}" for i in self.learner_drones]
+            groups = [[i] for i in self.learner_drones]
+        self.model_seeds = [int(s) for s in model_seq.generate_state(len(envs))]
+        self._tb = TensorBoardOutputFormat(tensorboard_dir) if tensorboard_dir else None
+        self.summary_writer = self._tb.writer if self._tb else None
+        self._learners: list[_Learner] = []
+        for name, env, drones, mseed in zip(names, envs, groups, self.model_seeds, strict=True):
+            model = make_model(learner, env, mseed)  # seeds SB3's global generators first
+            outputs: list[KVWriter] = [_PrefixedWriter(self._tb, name + "/")] if self._tb else []
+            model.set_logger(Logger(folder=None, output_formats=outputs))
+            norm = (
+                ReturnNormalizer(env.num_envs, learner.gamma) if learner.normalize_reward else None
+            )
+            self._learners.append(_Learner(name, model, env, drones, norm))
+        self.total_world_steps = total_world_steps
+        for lrn in self._learners:
+            total = self._total_timesteps(lrn)
+            lrn.model._setup_learn(total, None, reset_num_timesteps=True, tb_log_name=lrn.name)
+        self.models: list[OnPolicyAlgorithm] = [lrn.model for lrn in self._learners]
+        self.names = names
+        self.ticks = 0
+        self.iteration = 0
+
+    # ---------------------------------------------------------------------------- counters
+    @property
+    def world_steps(self) -> int:
+        """Joint steps of all worlds so far (ticks x n_worlds)."""
+        return self.ticks * self.n_worlds
+
+    def _total_timesteps(self, lrn: _Learner) -> int:
+        if self.total_world_steps is None:
+            return 2**62
+        return max(1, self.total_world_steps * lrn.env.num_envs // self.n_worlds)
+
+    # -------------------------------------------------------------------------------- loop
+    def train_iteration(self) -> IterationResult:
+        """One rollout of ``n_steps`` lockstep ticks, then one update of every model."""
+        with _no_distribution_validation():
+            episodes = self.collect_rollout()
+            losses = self.update()
+        n = self.learner.n_steps
+        return IterationResult(episodes, n, n * self.n_worlds, self.ticks, self.world_steps, losses)
+
+    def collect_rollout(self) -> list[dict[str, Any]]:
+        """Fill every model's rollout buffer (``n_steps`` ticks); returns ended episodes."""
+        episodes: list[dict[str, Any]] = []
+        for lrn in self._learners:
+            lrn.model.policy.set_training_mode(False)
+            lrn.model.rollout_buffer.reset()
+        for _ in range(self.learner.n_steps):
+            self._tick(episodes)
+        return episodes
+
+    def _tick(self, episodes: list[dict[str, Any]]) -> None:
+        proposals = []
+        for lrn in self._learners:
+            policy = lrn.model.policy
+            with th.no_grad():
+                obs = obs_as_tensor(lrn.model._last_obs, policy.device)  # type: ignore[arg-type]
+                actions, values, log_probs = policy(obs)
+            a = actions.cpu().numpy()
+            mask = lrn.env.active  # operative at the start of the step: the transition counts
+            lrn.env.step_async(a)
+            proposals.append((a, values, log_probs, mask))
+        for k, (lrn, (a, values, log_probs, mask)) in enumerate(
+            zip(self._learners, proposals, strict=True)
+        ):
+            new_obs, rewards, dones, infos = lrn.env.step_wait()
+            assert isinstance(new_obs, np.ndarray)
+            if k == 0:
+                self._after_world_step(episodes)
+            self._store(lrn, a, values, log_probs, mask, new_obs, rewards, dones, infos)
+
+    def _after_world_step(self, episodes: list[dict[str, Any]]) -> None:
+        res = self.joint.last
+        assert res is not None
+        self.ticks += 1
+        _check_step(res)
+        if res.episodes:
+            episodes.extend(_episode_dicts(res, self.ticks, self.n_worlds))
+
+    def _store(
+        self,
+        lrn: _Learner,
+        actions: np.ndarray,
+        values: th.Tensor,
+        log_probs: th.Tensor,
+        mask: np.ndarray,
+        new_obs: np.ndarray,
+        rewards: np.ndarray,
+        dones: np.ndarray,
+        infos: list[dict[str, Any]],
+    ) -> None:
+        model = lrn.model
+        model.num_timesteps += lrn.env.num_envs
+        r = rewards * np.float32(self.learner.reward_scale)
+        if lrn.normalizer is not None:
+            r = lrn.normalizer(r, dones, mask)
+        truncated = []
+        for idx in np.flatnonzero(dones):
+            info = infos[idx]
+            ep = info.get("episode")
+            if ep is not None:
+                model.ep_info_buffer.append(ep)  # type: ignore[union-attr]
+            if info.get("TimeLimit.truncated", False):
+                truncated.append(idx)
+        if truncated:  # time limit: bootstrap from the final observation (SB3 issue #633)
+            term = np.stack([infos[i]["terminal_observation"] for i in truncated])
+            with th.no_grad():
+                v = model.policy.predict_values(obs_as_tensor(term, model.policy.device))
+            r[truncated] += model.gamma * v.cpu().numpy().reshape(-1)
+        buf = model.rollout_buffer
+        assert isinstance(buf, MaskedRolloutBuffer)
+        buf.add(
+            model._last_obs,  # type: ignore[arg-type]
+            actions.reshape(-1, 1),
+            r,
+            model._last_episode_starts,  # type: ignore[arg-type]
+            values,
+            log_probs,
+            mask=mask,
+        )
+        model._last_obs = new_obs
+        model._last_episode_starts = dones
+
+    def update(self, names: list[str] | None = None) -> dict[str, float]:
+        """Returns/advantages and one ``train()`` of each model (of ``names`` only if given)."""
+        self.iteration += 1
+        losses: dict[str, float] = {}
+        for lrn in self._learners:
+            if names is not None and lrn.name not in names:
+                continue
+            model = lrn.model
+            with th.no_grad():
+                last_values = model.policy.predict_values(
+                    obs_as_tensor(model._last_obs, model.policy.device)  # type: ignore[arg-type]
+                )
+            model.rollout_buffer.compute_returns_and_advantage(
+                last_values=last_values,
+                dones=model._last_episode_starts,  # type: ignore[arg-type]
+            )
+            model._update_current_progress_remaining(model.num_timesteps, model._total_timesteps)
+            if self.log_interval and self.iteration % self.log_interval == 0:
+                model.dump_logs(self.iteration)
+            try:
+                model.train()
+            except NonFiniteError as exc:
+                raise NonFiniteError(f"{lrn.name} at tick {self.ticks}: {exc}") from exc
+            for key, value in model.logger.name_to_value.items():
+                if key.startswith("train/") and "loss" in key:
+                    losses[f"{lrn.name}/{key}"] = float(value)
+        return losses
+
+    # ------------------------------------------------------------------------ models, team
+    def save_models(self, models_dir: Path) -> list[Path]:
+        """Write ``drone_{i}.zip`` per learning drone, or ``shared.zip`` (stock SB3 zips)."""
+        models_dir = Path(models_dir)
+        models_dir.mkdir(parents=True, exist_ok=True)
+        paths = [models_dir / f"{lrn.name}.zip" for lrn in self._learners]
+        for lrn, path in zip(self._learners, paths, strict=True):
+            lrn.model.save(path)
+        return paths
+
+    def team(self, seed: int = 0) -> TeamPolicy:
+        """The current policies as a team (fixed teammates included) for evaluation."""
+        policy_of = {d: lrn.model.policy for lrn in self._learners for d in lrn.drones}
+        learned = LearnedTeam([policy_of[d] for d in self.learner_drones], seed=seed)
+        if not self.joint.teammates:
+            return learned
+        return _MixedTeam(
+            learned, self.learner_drones, self.joint.teammates, self.world_cfg.n_drones
+        )
+
+    def close(self) -> None:
+        """Close the TensorBoard writer."""
+        if self._tb is not None:
+            self._tb.close()
+
+    # ------------------------------------------------------------------------------ resume
+    def _identity(self) -> dict[str, Any]:
+        return {
+            "world": self.world_cfg.model_dump(mode="json"),
+            "learner": self.learner.model_dump(mode="json"),
+            "n_worlds": self.n_worlds,
+            "seed": self.seed,
+            "learner_drones": self.learner_drones,
+        }
+
+    def state_dict(self) -> dict[str, Any]:
+        """Everything for an exact resume, picklable.
+
+        Models as SB3 zips with optimizers, their counters and last observations, world and
+        views, normalisers, RNG states of numpy, torch and python.
+        """
+        models, counters = [], []
+        for lrn in self._learners:
+            m, buf = lrn.model, io.BytesIO()
+            m.save(buf)
+            models.append(buf.getvalue())
+            counters.append(
+                {
+                    "num_timesteps": m.num_timesteps,
+                    "n_updates": m._n_updates,
+                    "last_obs": np.array(m._last_obs, copy=True),
+                    "last_episode_starts": np.array(m._last_episode_starts, copy=True),
+                    "ep_info_buffer": list(m.ep_info_buffer or []),
+                    "ep_success_buffer": list(m.ep_success_buffer or []),
+                    "progress_remaining": m._current_progress_remaining,
+                }
+            )
+        return {
+            "version": STATE_VERSION,
+            "identity": self._identity(),
+            "models": models,
+            "counters": counters,
+            "normalizers": [
+                lrn.normalizer.state_dict() if lrn.normalizer else None for lrn in self._learners
+            ],
+            "joint": self.joint.state_dict(),
+            "ticks": self.ticks,
+            "iteration": self.iteration,
+            "rng": {
+                "numpy": np.random.get_state(),
+                "torch": th.get_rng_state(),
+                "python": random.getstate(),
+            },
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore a ``state_dict`` into this coordinator (built with the same arguments)."""
+        if state.get("version") != STATE_VERSION:
+            raise ValueError(f"unsupported coordinator state version {state.get('version')!r}")
+        mine, theirs = self._identity(), state["identity"]
+        if mine != theirs:
+            diff = sorted(k for k in mine if mine[k] != theirs.get(k))
+            raise ValueError(f"state was saved by a coordinator with different {', '.join(diff)}")
+        for lrn, blob, c in zip(self._learners, state["models"], state["counters"], strict=True):
+            m = lrn.model
+            m.set_parameters(io.BytesIO(blob), exact_match=True, device=m.device)  # type: ignore[arg-type]
+            m.num_timesteps, m._n_updates = c["num_timesteps"], c["n_updates"]
+            m._last_obs = c["last_obs"].copy()
+            m._last_episode_starts = c["last_episode_starts"].copy()
+            assert m.ep_info_buffer is not None and m.ep_success_buffer is not None
+            m.ep_info_buffer.clear()
+            m.ep_info_buffer.extend(c["ep_info_buffer"])
+            m.ep_success_buffer.clear()
+            m.ep_success_buffer.extend(c["ep_success_buffer"])
+            m._current_progress_remaining = c["progress_remaining"]
+        for lrn, ns in zip(self._learners, state["normalizers"], strict=True):
+            if lrn.normalizer is not None and ns is not None:
+                lrn.normalizer.load_state_dict(ns)
+        self.joint.load_state_dict(state["joint"])
+        self.ticks, self.iteration = state["ticks"], state["iteration"]
+        rng = state["rng"]
+        np.random.set_state(rng["numpy"])
+        th.set_rng_state(rng["torch"])
+        random.setstate(rng["python"])
+
+
+class _MixedTeam:
+    """Learned drones plus fixed teammates, acting as one team."""
+
+    def __init__(
+        self, learned: LearnedTeam, learners: list[int], fixed: dict[int, Any], n_drones: int
+    ) -> None:
+        self.learned, self.learners, self.fixed, self.n_drones = learned, learners, fixed, n_drones
+
+    def reseed(self, key: int) -> None:
+        """Reseed the learned policies' sampler."""
+        self.learned.reseed(key)
+
+    def act(
+        self, obs: np.ndarray, episode_start: np.ndarray, deterministic: bool = True
+    ) -> np.ndarray:
+        """Actions (B, N): learned drones from their policies, the others from theirs."""
+        out = np.zeros(obs.shape[:2], dtype=np.int64)
+        out[:, self.learners] = self.learned.act(
+            obs[:, self.learners], episode_start, deterministic
+        )
+        for i, policy in self.fixed.items():
+            out[:, i] = np.asarray(policy(obs[:, i], episode_start))
+        return out
+
+
+def _check_step(res: StepResult) -> None:
+    """Raise ``NonFiniteError`` naming the first NaN/inf observation or reward."""
+    for name, arr in (
+        ("observation", res.final_obs),
+        ("observation", res.obs),
+        ("reward", res.rewards),
+    ):
+        if not np.isfinite(arr).all():
+            where = tuple(int(x) for x in np.argwhere(~np.isfinite(arr))[0])
+            loc = f"world {where[0]}, drone_{where[1]}" + (
+                f", feature {where[2]}" if len(where) > 2 else ""
+            )
+            raise NonFiniteError(f"non-finite {name} at {loc}: {arr[where]!r}")
+
+
+def _episode_dicts(res: StepResult, tick: int, n_worlds: int) -> list[dict[str, Any]]:
+    ep = res.episodes
+    out = []
+    for j in range(len(ep["world"])):
+        d: dict[str, Any] = {k: ep[k][j].item() for k in EPISODE_KEYS}
+        d["world"] = int(ep["world"][j])
+        d["tick"] = tick
+        d["world_steps"] = tick * n_worlds
+        d["drone_returns"] = [float(x) for x in ep["drone_returns"][j]]
+        out.append(d)
+    return out
