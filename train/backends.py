@@ -7,6 +7,7 @@ if the worker itself died (the trial function records its own errors and does no
 * ``LocalBackend``: ``concurrent.futures.ProcessPoolExecutor`` with the ``spawn`` start
   method (no inherited threads or locks from the driver), one trial per worker, each worker
   limited to ``threads`` BLAS/OpenMP/torch threads so parallel trials do not fight for cores.
+* ``SerialBackend``: in this process, one trial after another (tests, debugging).
 * ``RayBackend``: each trial is a Ray task with ``num_cpus=cpus_per_trial``; connects to a
   running cluster at ``address`` or starts a local Ray instance. Ray is an optional extra.
   On a multi-node cluster the sweep folder must be on a filesystem all nodes share, and
@@ -25,7 +26,7 @@ from typing import Any, Protocol, TypeVar
 from dronesearch.errors import UserError
 
 T = TypeVar("T")
-BACKENDS = ("local", "ray")
+BACKENDS = ("local", "ray", "serial")
 RAY_INSTALL_HINT = (
     "the ray backend needs Ray, an optional extra: pip install 'dronesearch[ray]' "
     "(or `pip install .[ray]` in a checkout)"
@@ -64,6 +65,19 @@ def default_workers() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
         return os.cpu_count() or 1
+
+
+class SerialBackend:
+    """Trials one after another in this process: for tests and for debugging with pdb."""
+
+    name = "serial"
+
+    def run(
+        self, fn: Callable[[T], dict[str, Any]], tasks: Sequence[T]
+    ) -> Iterator[tuple[T, dict[str, Any] | BaseException]]:
+        """Run each task in turn."""
+        for task in tasks:
+            yield task, fn(task)
 
 
 class LocalBackend:
@@ -179,6 +193,8 @@ def make_backend(
         if address is not None:
             raise UserError("--address is for --backend ray")
         return LocalBackend(workers=workers, threads=max(1, int(cpus_per_trial)))
+    if name == "serial":
+        return SerialBackend()
     if name == "ray":
         return RayBackend(address=address, cpus_per_trial=cpus_per_trial, workers=workers)
     raise UserError(f"unknown backend {name!r}; choose one of {', '.join(BACKENDS)}")

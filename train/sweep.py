@@ -207,10 +207,16 @@ def train_and_evaluate(task: TrialTask) -> dict[str, Any]:
 
     cfg = ExperimentConfig.model_validate(task.config)
     run_dir = task.trial_dir / RUN_DIR
-    if training_finished(run_dir):
+    status = run_status(run_dir)
+    if status == "completed":
         pass  # only the evaluation is missing (it failed or was interrupted)
+    elif status == "diverged":  # deterministic: resuming would diverge at the same step
+        raise RuntimeError(
+            f"training diverged in an earlier attempt (see {run_dir / 'summary.json'}); "
+            "delete the trial folder to train it again"
+        )
     elif has_checkpoint(run_dir):
-        resume_run(run_dir, progress=False)
+        resume_run(run_dir, progress=False, command=task.command)
     else:
         if run_dir.exists():  # started but killed before its first checkpoint
             shutil.rmtree(run_dir)
@@ -230,9 +236,10 @@ def train_and_evaluate(task: TrialTask) -> dict[str, Any]:
     return _plain(metrics)
 
 
-def training_finished(run_dir: Path) -> bool:
-    """The run wrote its end-of-training summary."""
-    return (run_dir / "summary.json").is_file()
+def run_status(run_dir: Path) -> str | None:
+    """``status`` of the run's summary.json: ``completed``, ``diverged``, or None (none yet)."""
+    summary = read_json(run_dir / "summary.json")
+    return None if summary is None else str(summary.get("status"))
 
 
 def has_checkpoint(run_dir: Path) -> bool:

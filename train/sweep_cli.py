@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import fnmatch
+import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -90,7 +91,15 @@ def main(argv: list[str], prog: str = "dronesearch sweep") -> int:
     )
     from train.sweep import run_sweep
 
-    outcome = run_sweep(sweep, args.out, backend, only=only)
+    try:
+        outcome = run_sweep(sweep, args.out, backend, only=only)
+    except KeyboardInterrupt:
+        print(
+            f"{prog}: interrupted; running trials saved checkpoints where they could. "
+            "Rerun the same command to resume.",
+            file=sys.stderr,
+        )
+        return 130
     return 1 if outcome.failed else 0
 
 

@@ -1,0 +1,285 @@
+"""Sweeps with a fake trial function: expansion, validation, bookkeeping, resume, failures.
+
+The fake trial is a module-level function so spawned pool workers can import it. Its
+metrics are a known function of the trial's config, so the summary's aggregation over seeds
+is checked against values computed here.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import shutil
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dronesearch import cli
+from dronesearch.errors import ConfigError, UserError
+from train.backends import LocalBackend, SerialBackend, make_backend
+from train.sweep import ERROR_FILE, RESULT_FILE, TRIALS_DIR, TrialTask, run_sweep
+from train.sweep_spec import load_sweep
+
+SMOKE = Path(__file__).resolve().parent.parent / "configs" / "smoke.yaml"
+LOG = "executions.log"
+
+
+def fake_metrics(config: dict, seed: int) -> tuple[float, float]:
+    """(final training return, learned eval return) the fake trial reports."""
+    n = config["world"]["n_drones"]
+    return 100.0 * n + seed, 10.0 * n - seed
+
+
+def fake_trial(task: TrialTask) -> dict:
+    """Counts its executions, fails for a learning rate >= 0.5, writes a learning curve."""
+    sweep_dir = task.trial_dir.parent.parent
+    with (sweep_dir / LOG).open("a") as fh:
+        fh.write(task.trial_id + "\n")
+    if task.config["learner"]["learning_rate"] >= 0.5:
+        raise FloatingPointError(f"loss became nan at lr {task.config['learner']['learning_rate']}")
+    final, learned = fake_metrics(task.config, task.seed)
+    run = task.trial_dir / "run"
+    run.mkdir(exist_ok=True)
+    rows = [{"episode": i, "team_return": final * i / 9} for i in range(10)]
+    (run / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+    return {
+        "final_train_return": final,
+        "train_episodes": 10,
+        "eval": {
+            "learned": {"team_return_mean": learned, "success_rate": 0.5},
+            "random": {"team_return_mean": -100.0, "success_rate": 0.0},
+        },
+    }
+
+
+def write_sweep(tmp_path: Path, body: str, name: str = "sweep.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(textwrap.dedent(body).replace("SMOKE", str(SMOKE)))
+    return path
+
+
+def executions(sweep_dir: Path) -> list[str]:
+    log = sweep_dir / LOG
+    return log.read_text().split() if log.exists() else []
+
+
+TINY = """\
+    name: tiny
+    base: SMOKE
+    grid:
+      world.n_drones: [2, 3]
+    overrides:
+      train.total_steps: 100
+    seeds: [0, 1]
+    """
+
+
+def test_expansion_ids_and_configs(tmp_path):
+    sweep = load_sweep(
+        write_sweep(
+            tmp_path,
+            """\
+            name: expand
+            base: SMOKE
+            grid:
+              world.n_drones: [2, 4]
+              world.observation.features: [[paper], [paper, time, coverage]]
+            overrides:
+              train.total_steps: 123
+            seeds: [5, 7]
+            """,
+        )
+    )
+    ids = [t.trial_id for t in sweep.trials]
+    assert len(ids) == 8 == len(set(ids))
+    assert ids[0] == "n_drones=2__features=paper__seed=5"
+    assert ids[3] == "n_drones=2__features=paper+time+coverage__seed=7"
+    for trial in sweep.trials:
+        cfg = trial.config
+        assert cfg.world.n_drones == trial.params["world.n_drones"]
+        assert cfg.world.observation.features == trial.params["world.observation.features"]
+        assert cfg.seed == trial.seed
+        assert cfg.train.total_steps == 123
+        assert cfg.name == "expand"
+        assert cfg.world.area_width_m == 20.0  # from the base (smoke) config
+
+
+def test_base_relative_to_sweep_file_then_cwd(tmp_path, monkeypatch):
+    (tmp_path / "sub").mkdir()
+    shutil.copy(SMOKE, tmp_path / "base.yaml")
+    path = write_sweep(tmp_path / "sub", "name: rel\nbase: ../base.yaml\n")
+    assert load_sweep(path).trials[0].config.world.area_width_m == 20.0
+    monkeypatch.chdir(tmp_path)
+    path = write_sweep(tmp_path / "sub", "name: cwd\nbase: base.yaml\n", name="cwd.yaml")
+    assert load_sweep(path).trials[0].config.world.area_width_m == 20.0
+
+
+def test_grid_over_base_files(tmp_path):
+    shutil.copy(SMOKE, tmp_path / "small.yaml")
+    (tmp_path / "other.yaml").write_text(SMOKE.read_text().replace("n_targets: 2", "n_targets: 4"))
+    path = write_sweep(tmp_path, "name: bases\ngrid:\n  base: [small.yaml, other.yaml]\n")
+    trials = load_sweep(path).trials
+    assert [t.trial_id for t in trials] == ["base=small__seed=0", "base=other__seed=0"]
+    assert [t.config.world.n_targets for t in trials] == [2, 4]
+
+
+@pytest.mark.parametrize(
+    ("body", "expected"),
+    [
+        ("name: x\nbase: SMOKE\nsedes: [0]\n", "sedes: unknown key; did you mean 'seeds'"),
+        ("name: x\nbase: SMOKE\ngrid:\n  world.n_drone: [2]\n", "world.n_drone: unknown key"),
+        ("name: x\nbase: SMOKE\ngrid:\n  world.n_drones: [0, 2]\n", "world.n_drones: 0"),
+        ("name: x\nbase: SMOKE\noverrides:\n  learner.algo: DQN\n", "learner.algo: 'DQN'"),
+        ("name: x\nbase: SMOKE\ngrid:\n  world.n_drones: 3\n", "grid.world.n_drones"),
+        ("name: x\nbase: SMOKE\ngrid:\n  world.n_drones: []\n", "world.n_drones: give at least"),
+        ("name: x\nbase: SMOKE\nseeds: [1, 1]\n", "seeds repeat"),
+        ("name: x\nbase: SMOKE\ngrid:\n  seed: [1, 2]\n", "'seed' cannot be swept"),
+        ("name: x\nbase: SMOKE\ngrid:\n  world..x: [1]\n", "'world..x' is not a key path"),
+        ("name: x\nbase: nowhere.yaml\n", "base config 'nowhere.yaml' not found"),
+        ("name: x\nbase: SMOKE\neval:\n  policies: [learned, greedy]\n", "eval.policies.1"),
+        ("name: x\nbase: SMOKE\neval:\n  episode: 5\n", "eval.episode: unknown key"),
+        ("name: 'a b'\nbase: SMOKE\n", "name: 'a b' is not allowed"),
+        ("base: SMOKE\n", "name: Field required"),
+        (
+            "name: x\nbase: SMOKE\ngrid:\n  world.n_drones: [2]\noverrides:\n  world.n_drones: 3\n",
+            "both in grid and overrides: world.n_drones",
+        ),
+        ("name: x\nbase: SMOKE\ngrid:\n  world.n_drones.x: [2]\n", "'world.n_drones' is a value"),
+    ],
+)
+def test_bad_sweep_files_exit_2_with_key_path(tmp_path, capsys, body, expected):
+    path = write_sweep(tmp_path, body)
+    with pytest.raises(ConfigError) as info:
+        load_sweep(path)
+    assert expected in str(info.value)
+    assert cli.main(["sweep", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert expected in err
+    assert "Traceback" not in err
+    assert not (tmp_path / "out").exists()  # nothing ran, nothing was written
+
+
+def test_local_pool_failing_trial_is_recorded_and_others_finish(tmp_path):
+    path = write_sweep(
+        tmp_path,
+        """\
+        name: fails
+        base: SMOKE
+        grid:
+          learner.learning_rate: [0.001, 0.9]
+        seeds: [0, 1]
+        """,
+    )
+    outcome = run_sweep(
+        load_sweep(path), tmp_path / "out", LocalBackend(workers=2), fake_trial, log=lambda _: None
+    )
+    sweep_dir = tmp_path / "out" / "fails"
+    assert sorted(outcome.failed) == ["learning_rate=0.9__seed=0", "learning_rate=0.9__seed=1"]
+    assert sorted(executions(sweep_dir)) == sorted(outcome.results)
+    error = (sweep_dir / TRIALS_DIR / "learning_rate=0.9__seed=1" / ERROR_FILE).read_text()
+    assert error.startswith("FloatingPointError: loss became nan at lr 0.9")
+    assert "Traceback" in error and "fake_trial" in error
+    rows = {r["trial_id"]: r for r in csv.DictReader((sweep_dir / "summary.csv").open())}
+    assert len(rows) == 4
+    assert rows["learning_rate=0.9__seed=0"]["status"] == "failed"
+    assert "loss became nan" in rows["learning_rate=0.9__seed=0"]["error"]
+    ok = rows["learning_rate=0.001__seed=1"]
+    assert ok["status"] == "ok" and ok["learner.learning_rate"] == "0.001"
+    assert float(ok["final_train_return"]) == fake_metrics({"world": {"n_drones": 2}}, 1)[0]
+    assert float(ok["wall_time_s"]) >= 0.0
+
+
+def test_summary_aggregates_over_seeds_and_plots(tmp_path):
+    path = write_sweep(tmp_path, TINY)
+    run_sweep(load_sweep(path), tmp_path / "out", SerialBackend(), fake_trial, log=lambda _: None)
+    sweep_dir = tmp_path / "out" / "tiny"
+    summary = json.loads((sweep_dir / "summary.json").read_text())
+    assert [r["trial_id"] for r in summary["trials"]] == [
+        "n_drones=2__seed=0",
+        "n_drones=2__seed=1",
+        "n_drones=3__seed=0",
+        "n_drones=3__seed=1",
+    ]
+    assert summary["trials"][2]["eval.learned.team_return_mean"] == 30.0
+    for group in summary["groups"]:
+        n = group["params"]["world.n_drones"]
+        cfg = {"world": {"n_drones": n}}
+        finals, learned = zip(*(fake_metrics(cfg, s) for s in (0, 1)), strict=True)
+        assert group["n"] == 2
+        assert group["final_train_return"]["mean"] == pytest.approx(np.mean(finals))
+        assert group["final_train_return"]["std"] == pytest.approx(np.std(finals, ddof=1))
+        assert group["eval.learned.team_return_mean"]["mean"] == pytest.approx(np.mean(learned))
+    assert (sweep_dir / "sweep.yaml").read_text() == path.read_text()
+    for png in ("returns.png", "learning_curves.png"):
+        assert (sweep_dir / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_rerun_skips_done_and_reruns_only_the_deleted_trial(tmp_path):
+    path = write_sweep(tmp_path, TINY)
+    out = tmp_path / "out"
+    quiet = {"log": lambda _: None}
+    run_sweep(load_sweep(path), out, SerialBackend(), fake_trial, **quiet)
+    sweep_dir = out / "tiny"
+    assert len(executions(sweep_dir)) == 4
+    again = run_sweep(load_sweep(path), out, SerialBackend(), fake_trial, **quiet)
+    assert len(executions(sweep_dir)) == 4 and again.ran == [] and len(again.skipped) == 4
+    shutil.rmtree(sweep_dir / TRIALS_DIR / "n_drones=3__seed=0")
+    third = run_sweep(load_sweep(path), out, LocalBackend(workers=1), fake_trial, **quiet)
+    assert third.ran == ["n_drones=3__seed=0"]
+    assert executions(sweep_dir)[4:] == ["n_drones=3__seed=0"]
+    rows = json.loads((sweep_dir / "summary.json").read_text())["trials"]
+    assert [r["status"] for r in rows] == ["ok"] * 4
+
+
+def test_failed_and_unfinished_trials_rerun(tmp_path):
+    path = write_sweep(tmp_path, TINY)
+    out = tmp_path / "out"
+    run_sweep(load_sweep(path), out, SerialBackend(), fake_trial, log=lambda _: None)
+    trials = out / "tiny" / TRIALS_DIR
+    result = json.loads((trials / "n_drones=2__seed=1" / RESULT_FILE).read_text())
+    result["status"] = "failed"
+    (trials / "n_drones=2__seed=1" / RESULT_FILE).write_text(json.dumps(result))
+    (trials / "n_drones=3__seed=1" / RESULT_FILE).unlink()  # killed before it finished
+    again = run_sweep(load_sweep(path), out, SerialBackend(), fake_trial, log=lambda _: None)
+    assert sorted(again.ran) == ["n_drones=2__seed=1", "n_drones=3__seed=1"]
+
+
+def test_changed_config_with_existing_results_is_refused(tmp_path):
+    path = write_sweep(tmp_path, TINY)
+    run_sweep(load_sweep(path), tmp_path / "out", SerialBackend(), fake_trial, log=lambda _: None)
+    path.write_text(path.read_text().replace("total_steps: 100", "total_steps: 200"))
+    with pytest.raises(UserError, match=r"another config.*train\.total_steps"):
+        run_sweep(load_sweep(path), tmp_path / "out", SerialBackend(), fake_trial)
+
+
+def test_dry_run_lists_states_and_runs_nothing(tmp_path, capsys):
+    path = write_sweep(tmp_path, TINY)
+    out = tmp_path / "out"
+    assert cli.main(["sweep", str(path), "--out", str(out), "--dry-run"]) == 0
+    assert "4 new, 0 resume, 0 failed, 0 done" in capsys.readouterr().out
+    assert not out.exists()
+    run_sweep(load_sweep(path), out, SerialBackend(), fake_trial, log=lambda _: None)
+    shutil.rmtree(out / "tiny" / TRIALS_DIR / "n_drones=2__seed=0")
+    args = ["sweep", str(path), "--out", str(out), "--dry-run", "--only", "n_drones=2__*"]
+    assert cli.main(args) == 0
+    text = capsys.readouterr().out
+    assert "n_drones=2__seed=0  new" in text and "n_drones=2__seed=1  done" in text
+    assert "n_drones=3" not in text.split("trials (all configs valid)")[1]
+
+
+def test_ray_missing_says_how_to_install(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "ray", None)  # makes `import ray` raise ImportError
+    path = write_sweep(tmp_path, TINY)
+    assert cli.main(["sweep", str(path), "--backend", "ray", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "pip install 'dronesearch[ray]'" in err and "pip install .[ray]" in err
+
+
+def test_backend_flags_are_checked():
+    with pytest.raises(UserError, match="--address is for --backend ray"):
+        make_backend("local", address="auto")
+    with pytest.raises(UserError, match="--workers must be at least 1"):
+        make_backend("local", workers=0)
