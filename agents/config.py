@@ -90,3 +90,11 @@ class BaselinesConfig(_Strict):
     wall_margin_m: float = Field(1.0, ge=0.0)
     """``wall_avoiding``: closer than this to a wall, the drone heads away from it (the
     original used about 1 m)."""
+    sweep_wall_margin_m: float = Field(1.0, gt=0.0)
+    """``sweep``: distance from the walls of the pass ends and of the outermost pass lines."""
+    sweep_lateral_tolerance_m: float = Field(0.6, gt=0.0)
+    """``sweep``: lateral drift from the pass line tolerated before a correcting move; each
+    pass is planned ``range - 2 x tolerance`` wide so drift never opens a gap."""
+    sweep_yaw_tolerance_deg: float = Field(20.0, gt=0.0, le=180.0)
+    """``sweep``: camera drift from perpendicular tolerated before a correcting turn (at
+    least 0.55 yaw steps, so a turn always lands inside the tolerance)."""

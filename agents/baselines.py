@@ -1,0 +1,250 @@
+"""Scripted policies to compare the learned team with (the paper's section VI, Fig. 6).
+
+Each baseline is a ``DronePolicy``: ``(obs (B, D), episode_start (B,)) -> actions (B,)`` for
+one drone in B worlds, the same interface as ``envs.vec_env.TeammatePolicy``, so a baseline
+can also be a fixed teammate of learners in training. They read the ``paper`` observation
+features only (by name, through ``envs.observation.feature_index``).
+
+* ``random``: uniform over the six actions (the paper's random policy).
+* ``wall_avoiding``: the paper's "collision-free" policy: random, except that when the
+  nearest wall is closer than ``wall_margin_m`` the drone takes the move pointing away from
+  that wall. The authors' simulator mapped two of the four walls to the wrong action; this
+  one is right for all four.
+* ``sweep``: a scripted, coordinated lawnmower (not in the paper). The area is split into one
+  band per drone along its long side; each band is swept in passes with the camera turned
+  perpendicular to the motion. It knows its drone index and the team size, which learners do
+  not: it is the near-optimal reference.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from agents.config import BaselinesConfig
+from agents.team import DronePolicy, ScriptedTeam
+from envs.config import WorldConfig
+from envs.observation import feature_index
+
+BASELINES = ("random", "wall_avoiding", "sweep")
+"""Names accepted by ``make_baseline``."""
+
+N_ACTIONS = 6
+NORTH, EAST, SOUTH, WEST, YAW_LEFT, YAW_RIGHT = range(6)
+
+
+def _rng(*keys: int) -> np.random.Generator:
+    return np.random.Generator(np.random.PCG64(np.random.SeedSequence(list(keys))))
+
+
+def _index(world: WorldConfig, name: str) -> int:
+    try:
+        return feature_index(world, name)
+    except KeyError:
+        raise ValueError(
+            f"the baselines read the 'paper' observation features, but the config has "
+            f"features {world.observation.features}; add 'paper' to world.observation.features"
+        ) from None
+
+
+def _wrap(angle: np.ndarray) -> np.ndarray:
+    return (angle + np.pi) % (2 * np.pi) - np.pi
+
+
+class RandomPolicy:
+    """Uniform over the six actions, from its own seeded generator."""
+
+    def __init__(self, world: WorldConfig, seed: int, drone: int) -> None:
+        _index(world, "x")  # the same features requirement as the other baselines
+        self.seed, self.drone = seed, drone
+        self.rng = _rng(seed, drone)
+
+    def reseed(self, key: int) -> None:
+        """Restart the generator from (seed, drone, key)."""
+        self.rng = _rng(self.seed, self.drone, key)
+
+    def __call__(self, obs: np.ndarray, episode_start: np.ndarray) -> np.ndarray:
+        """One uniform action per world."""
+        return np.asarray(self.rng.integers(0, N_ACTIONS, size=obs.shape[0]))
+
+
+class WallAvoidingPolicy(RandomPolicy):
+    """Random, but within ``margin_m`` of its nearest wall the drone moves away from it."""
+
+    # (feature, the move pointing away from that wall)
+    WALLS = (("wall_west", EAST), ("wall_east", WEST), ("wall_south", NORTH), ("wall_north", SOUTH))
+
+    def __init__(self, world: WorldConfig, margin_m: float, seed: int, drone: int) -> None:
+        super().__init__(world, seed, drone)
+        self.margin_m = margin_m
+        self.cap_m = world.observation.wall_distance_cap_m
+        self.cols = [_index(world, name) for name, _ in self.WALLS]
+        self.away = np.array([a for _, a in self.WALLS])
+
+    def __call__(self, obs: np.ndarray, episode_start: np.ndarray) -> np.ndarray:
+        """Random actions, overridden by the away-move where the nearest wall is too close."""
+        actions = super().__call__(obs, episode_start)
+        dist = obs[:, self.cols].astype(np.float64) * self.cap_m  # metres, capped
+        nearest = np.argmin(dist, axis=1)
+        # A tiny tolerance absorbs the float32 rounding of the observation.
+        close = dist[np.arange(obs.shape[0]), nearest] < self.margin_m + 1e-4
+        return np.where(close, self.away[nearest], actions)
+
+
+class SweepPolicy:
+    """Coordinated lawnmower over one band per drone, camera perpendicular to the passes.
+
+    Geometry (derived from the camera, not tuned per config): the bands run along the long
+    side of the area; band ``i`` of ``N`` spans ``[i, i+1] * V / N`` across it. With the
+    camera turned perpendicular to the motion a pass sees a strip ``range_m`` wide on one
+    side of the drone (the camera's 60 degree sector contains the perpendicular as long as the
+    yaw is within ``fov/2`` of it, so yaw drift up to the tolerance costs no width). Lateral
+    drift of up to ``tol`` on each side leaves ``range_m - 2 tol`` of guaranteed width, which
+    fixes the number of passes per band, ``ceil(band / width)``, spread evenly over the band.
+    Each pass looks to the +v side (north for east-west bands), so no 180 degree turn is
+    needed between passes; only a pass whose line would lie outside the area (the band at the
+    low wall) looks the other way. A yaw action is a hover step, so yaw corrections happen
+    only when the drift exceeds the tolerance. When the plan is done and targets remain, the
+    drone starts it again.
+
+    State: the waypoint index of each world, reset where ``episode_start`` is True.
+    """
+
+    def __init__(
+        self, world: WorldConfig, params: BaselinesConfig, drone: int, n_drones: int
+    ) -> None:
+        if not 0 <= drone < n_drones:
+            raise ValueError(f"drone index {drone} out of range for a team of {n_drones}")
+        self.cols = {n: _index(world, n) for n in ("x", "y", "yaw_cos", "yaw_sin")}
+        self.w, self.h = world.area_width_m, world.area_height_m
+        # Bands along the long side: u is the along-band axis, v the across-band axis.
+        self.transposed = self.h > self.w
+        self.u_len, self.v_len = (self.h, self.w) if self.transposed else (self.w, self.h)
+        self.margin = params.sweep_wall_margin_m
+        self.tol_v = params.sweep_lateral_tolerance_m
+        self.tol_u = 0.5 * world.speed_mps * world.dt_s
+        cam = world.camera
+        yaw_tol = params.sweep_yaw_tolerance_deg
+        self.yaw_tol = math.radians(max(yaw_tol, 0.55 * world.yaw_step_deg))
+        reach = cam.range_m
+        width = max(reach - 2 * self.tol_v, 0.5)
+        lo, band = drone * self.v_len / n_drones, self.v_len / n_drones
+        n_pass = max(1, math.ceil(band / width - 1e-9))
+        lines: list[tuple[float, int]] = []  # (v of the pass line, +1 looks to +v, -1 to -v)
+        for j in range(n_pass):
+            centre = lo + (j + 0.5) * band / n_pass
+            line, facing = centre - reach / 2, +1
+            if line < self.margin:
+                line, facing = centre + reach / 2, -1
+            lines.append((min(max(line, self.margin), self.v_len - self.margin), facing))
+        lines.sort()
+        self.band = (lo, lo + band)
+        self.lines = lines
+        ends = (self.margin, self.u_len - self.margin)
+        plan: list[tuple[float, float, int]] = []  # (u, v, facing)
+        for j, (v, facing) in enumerate(lines):
+            start, end = (ends[0], ends[1]) if j % 2 == 0 else (ends[1], ends[0])
+            plan += [(start, v, facing), (end, v, facing)]
+        self.plan_uv = plan
+        self._wu = np.array([p[0] for p in plan])
+        self._wv = np.array([p[1] for p in plan])
+        self._wyaw = np.array([self._facing_yaw(p[2]) for p in plan])
+        self.leg: np.ndarray = np.zeros(0, dtype=np.int64)
+
+    def _facing_yaw(self, facing: int) -> float:
+        """World yaw (radians from east, ccw) of looking to +v (facing 1) or -v (-1)."""
+        if self.transposed:  # v is x: +v is east
+            return 0.0 if facing > 0 else math.pi
+        return math.pi / 2 if facing > 0 else -math.pi / 2
+
+    @property
+    def waypoints(self) -> list[tuple[float, float, float]]:
+        """The plan in world coordinates: (x m, y m, camera yaw rad) per waypoint."""
+        out = []
+        for (u, v, _), yaw in zip(self.plan_uv, self._wyaw, strict=True):
+            x, y = (v, u) if self.transposed else (u, v)
+            out.append((x, y, float(yaw)))
+        return out
+
+    def __call__(self, obs: np.ndarray, episode_start: np.ndarray) -> np.ndarray:
+        """One action per world, first rule that applies.
+
+        Turn the camera if it is off by more than the tolerance; else step back from a wall
+        closer than 0.6 margins; else correct lateral drift; else move along the pass.
+        Waypoints advance when reached.
+        """
+        b = obs.shape[0]
+        if self.leg.shape != (b,):
+            self.leg = np.zeros(b, dtype=np.int64)
+        self.leg[np.asarray(episode_start, dtype=bool)] = 0
+        x = obs[:, self.cols["x"]].astype(np.float64) * self.w
+        y = obs[:, self.cols["y"]].astype(np.float64) * self.h
+        yaw = np.arctan2(obs[:, self.cols["yaw_sin"]], obs[:, self.cols["yaw_cos"]]).astype(
+            np.float64
+        )
+        u, v = (y, x) if self.transposed else (x, y)
+        n_legs = len(self.plan_uv)
+        for _ in range(n_legs):  # skip every waypoint already reached (at most a full round)
+            du, dv = self._wu[self.leg] - u, self._wv[self.leg] - v
+            reached = (np.abs(du) <= self.tol_u) & (np.abs(dv) <= self.tol_v)
+            if not reached.any():
+                break
+            self.leg = np.where(reached, (self.leg + 1) % n_legs, self.leg)
+        du, dv = self._wu[self.leg] - u, self._wv[self.leg] - v
+        err = _wrap(self._wyaw[self.leg] - yaw)
+        # A large turn goes through the direction of the nearest end wall, so the camera
+        # sweeps the corner the pass could not see.
+        via = np.where(u > self.u_len / 2, self._u_yaw(+1), self._u_yaw(-1))
+        sense = np.where(np.abs(err) > np.pi / 2, np.sign(_wrap(via - yaw)), np.sign(err))
+        turn = np.where(sense >= 0, YAW_LEFT, YAW_RIGHT)
+        move_v = self._move(+1, "v") * (dv > 0) + self._move(-1, "v") * (dv <= 0)
+        move_u = self._move(+1, "u") * (du > 0) + self._move(-1, "u") * (du <= 0)
+        move = np.where(np.abs(dv) > self.tol_v, move_v, move_u)
+        # Safety first: an overshoot or drift that brought the drone within 0.6 margins of a
+        # wall is undone before any move along that wall (motion noise could push it out).
+        walls = np.stack([u, self.u_len - u, v, self.v_len - v], axis=1)
+        away = np.array(
+            [self._move(+1, "u"), self._move(-1, "u"), self._move(+1, "v"), self._move(-1, "v")]
+        )
+        nearest = np.argmin(walls, axis=1)
+        too_close = walls[np.arange(b), nearest] < 0.6 * self.margin
+        move = np.where(too_close, away[nearest], move)
+        return np.where(np.abs(err) > self.yaw_tol, turn, move).astype(np.int64)
+
+    def _u_yaw(self, sign: int) -> float:
+        if self.transposed:  # u is y
+            return math.pi / 2 if sign > 0 else -math.pi / 2
+        return 0.0 if sign > 0 else math.pi
+
+    def _move(self, sign: int, axis: str) -> int:
+        """The move action along +/- u or v."""
+        along_x = (axis == "u") != self.transposed
+        if along_x:
+            return EAST if sign > 0 else WEST
+        return NORTH if sign > 0 else SOUTH
+
+
+def make_baseline(
+    name: str, world: WorldConfig, params: BaselinesConfig, drone: int, seed: int
+) -> DronePolicy:
+    """Build baseline ``name`` for drone ``drone`` of the team described by ``world``."""
+    policy: RandomPolicy | SweepPolicy
+    if name == "random":
+        policy = RandomPolicy(world, seed, drone)
+    elif name == "wall_avoiding":
+        policy = WallAvoidingPolicy(world, params.wall_margin_m, seed, drone)
+    elif name == "sweep":
+        policy = SweepPolicy(world, params, drone, world.n_drones)
+    else:
+        raise ValueError(f"unknown baseline {name!r}; expected one of {', '.join(BASELINES)}")
+    return policy
+
+
+def baseline_team(
+    name: str, world: WorldConfig, params: BaselinesConfig, seed: int
+) -> ScriptedTeam:
+    """A team of ``world.n_drones`` drones all running baseline ``name``."""
+    return ScriptedTeam(
+        [make_baseline(name, world, params, i, seed) for i in range(world.n_drones)]
+    )
