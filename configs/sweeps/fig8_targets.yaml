@@ -1,0 +1,17 @@
+# Fig. 8 of the paper: 3 drones searching for 2 to 6 targets, each trained with the fast
+# settings and evaluated on 500 paired episodes (paper: return nearly linear in the number
+# of targets). The paper does not say how many seeds; we use 3.
+# Expected runtime on 2 cores (--workers 2): 15 trials x (600 s training + ~1 min
+# evaluation) in 8 rounds, about 1.5 hours.
+#   dronesearch sweep configs/sweeps/fig8_targets.yaml
+name: fig8_targets
+description: "Fig. 8: 3 drones, 2..6 targets, 500 evaluation episodes"
+base: ../fast.yaml
+grid:
+  world.n_targets: [2, 3, 4, 5, 6]
+overrides:
+  world.n_drones: 3
+seeds: [0, 1, 2]
+eval:
+  episodes: 500
+  policies: [learned, random, wall_avoiding, sweep]
