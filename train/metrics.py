@@ -5,8 +5,10 @@ finished them). Its line count is stored in every checkpoint, so a resumed run f
 the file back to that line and then appends exactly what the uninterrupted run would have.
 
 TensorBoard gets ``team/...`` scalars per episode and ``time/...`` throughput per update,
-all against x = world-steps (joint steps of all worlds), in ``RUN/tb/team``. Each drone's
-own SB3 scalars are written by its model's logger (see ``agents.coordinator``).
+all against x = world-steps (joint steps of all worlds), in ``RUN/tb``. Each drone's own SB3
+scalars (``drone_{i}/train/...``, ``drone_{i}/rollout/...``) are written by its model's
+logger into the coordinator's event file (``agents.coordinator``), whose ``SummaryWriter``
+the team scalars share, so one TensorBoard run holds everything.
 """
 
 from __future__ import annotations
@@ -100,14 +102,31 @@ def read_metrics(path: Path) -> list[dict[str, Any]]:
 
 
 class TeamBoard:
-    """TensorBoard writer of the team scalars (``team/...``, ``time/...``)."""
+    """TensorBoard writer of the team scalars (``team/...``, ``time/...``).
 
-    def __init__(self, log_dir: Path, purge_step: int | None = None) -> None:
-        # Imported here: tensorboard's import is slow and not needed without logging.
-        from torch.utils.tensorboard import SummaryWriter
+    :param writer: a ``SummaryWriter`` to share (the coordinator's), else one is opened in
+        ``log_dir``.
+    :param purge_step: on resume, hide every event a previous session logged at or after
+        this step (those it logged after its last checkpoint), as ``SummaryWriter``'s own
+        ``purge_step`` does; it must come first in the new event file.
+    """
 
-        # purge_step hides events a crashed run logged after its last checkpoint.
-        self._writer = SummaryWriter(str(log_dir), purge_step=purge_step)
+    def __init__(
+        self, log_dir: Path, writer: Any | None = None, purge_step: int | None = None
+    ) -> None:
+        if writer is None:
+            # Imported here: tensorboard's import is slow and not needed without logging.
+            from torch.utils.tensorboard import SummaryWriter
+
+            writer = SummaryWriter(str(log_dir))
+        self._writer = writer
+        if purge_step is not None:
+            from tensorboard.compat.proto.event_pb2 import Event, SessionLog
+
+            start = SessionLog(status=SessionLog.START)
+            file_writer = writer.file_writer
+            assert file_writer is not None, "SummaryWriter opens its file when built"
+            file_writer.add_event(Event(step=purge_step, session_log=start))
 
     def episode(self, record: dict[str, Any], world_steps: int) -> None:
         """Scalars of one finished episode at x = ``world_steps``."""

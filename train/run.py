@@ -186,6 +186,7 @@ class _Trainer:
         coord = cmod.Coordinator(
             self.cfg.world, self.cfg.learner, n_worlds=self.tc.n_worlds, seed=self.cfg.seed,
             tensorboard_dir=str(tb) if self.tc.tensorboard else None,
+            total_world_steps=self.tc.total_steps,
         )  # fmt: skip
         if state is not None:
             coord.load_state_dict(state["coordinator"])
@@ -198,18 +199,24 @@ class _Trainer:
         metrics = MetricsLog(
             self.run_dir / rundir.METRICS, keep_lines=self.loop.metrics_lines if state else None
         )
-        board = (
-            TeamBoard(tb / "team", purge_step=coord.world_steps if state else None)
-            if self.tc.tensorboard
-            else None
-        )
+        board = None
+        if self.tc.tensorboard:
+            # After a crash the old event file may hold steps past the checkpoint: purge them
+            # (not with a shared model, whose SB3 step axis counts N x world-steps).
+            purge = state is not None and self.cfg.learner.sharing == "independent"
+            board = TeamBoard(
+                tb, getattr(coord, "summary_writer", None),
+                purge_step=coord.world_steps + 1 if purge else None,
+            )  # fmt: skip
         try:
             self._loop(cmod, metrics, board)
+            self._finish()
         finally:
             metrics.close()
             if board is not None:
                 board.close()
-        self._finish()
+            if hasattr(coord, "close"):
+                coord.close()
 
     # ------------------------------------------------------------------------ the loop
     def _loop(self, cmod: Any, metrics: MetricsLog, board: TeamBoard | None) -> None:
@@ -277,6 +284,8 @@ class _Trainer:
         if "world" in ep:
             record["world"] = int(ep["world"])
         record.update({k: ep[k] for k in METRIC_KEYS if k in ep})
+        if "drone_returns" in ep:
+            record["drone_returns"] = [round(float(r), 6) for r in ep["drone_returns"]]
         self.loop.episodes += 1
         self.returns.append(float(ep["team_return"]))
         return record
