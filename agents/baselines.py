@@ -141,16 +141,49 @@ class SweepPolicy:
         lines.sort()
         self.band = (lo, lo + band)
         self.lines = lines
+        # A pass cannot see the corner between its line and the end wall on its looking
+        # side (the sector's edge is fov/2 off the perpendicular). At each pass end (and at
+        # the first pass start) the camera turns toward the end wall just enough for its
+        # sector to meet the wall direction, then back: a few hover steps per pass.
+        half = cam.fov_deg / 2
+        look = math.radians(90.0 - min(half, 90.0 - half)) if params.sweep_corner_looks else 0.0
         ends = (self.margin, self.u_len - self.margin)
-        plan: list[tuple[float, float, int]] = []  # (u, v, facing)
+        plan: list[tuple[float, float, float]] = []  # (u, v, yaw)
         for j, (v, facing) in enumerate(lines):
             start, end = (ends[0], ends[1]) if j % 2 == 0 else (ends[1], ends[0])
-            plan += [(start, v, facing), (end, v, facing)]
+            yaw = self._facing_yaw(facing)
+            if look and j == 0:
+                plan.append((start, v, self._toward_wall(yaw, start > end, look)))
+            plan += [(start, v, yaw), (end, v, yaw)]
+            if look:
+                plan.append((end, v, self._toward_wall(yaw, end > start, look)))
         self.plan_uv = plan
         self._wu = np.array([p[0] for p in plan])
         self._wv = np.array([p[1] for p in plan])
-        self._wyaw = np.array([self._facing_yaw(p[2]) for p in plan])
+        self._wyaw = np.array([p[2] for p in plan])
+        # Sense of each large turn (> 90 degrees) fixed in advance, through the direction of the
+        # nearest end wall so the camera sweeps the corner; 0 = shortest way.
+        start_yaw = {"corner": math.atan2(world.area_height_m, world.area_width_m)}
+        prev = [start_yaw.get(world.start, math.pi / 2 if world.start == "edge" else 0.0)]
+        prev += [p[2] for p in plan[:-1]]
+        self._sense = np.array(
+            [self._turn_sense(a, p[2], p[0]) for a, p in zip(prev, plan, strict=True)]
+        )
         self.leg: np.ndarray = np.zeros(0, dtype=np.int64)
+
+    def _turn_sense(self, yaw_from: float, yaw_to: float, u: float) -> float:
+        two_pi = 2 * math.pi
+        ccw = (yaw_to - yaw_from) % two_pi
+        if min(ccw, two_pi - ccw) <= math.pi / 2:
+            return 0.0
+        via = self._u_yaw(+1 if u > self.u_len / 2 else -1)
+        return 1.0 if (via - yaw_from) % two_pi < ccw else -1.0
+
+    def _toward_wall(self, yaw: float, high_u_wall: bool, angle: float) -> float:
+        """``yaw`` turned by ``angle`` toward the end wall at high u (or at low u)."""
+        wall = self._u_yaw(+1 if high_u_wall else -1)
+        sense = 1.0 if _wrap(np.array(wall - yaw)) > 0 else -1.0
+        return float(_wrap(np.array(yaw + sense * angle)))
 
     def _facing_yaw(self, facing: int) -> float:
         """World yaw (radians from east, ccw) of looking to +v (facing 1) or -v (-1)."""
@@ -162,7 +195,7 @@ class SweepPolicy:
     def waypoints(self) -> list[tuple[float, float, float]]:
         """The plan in world coordinates: (x m, y m, camera yaw rad) per waypoint."""
         out = []
-        for (u, v, _), yaw in zip(self.plan_uv, self._wyaw, strict=True):
+        for u, v, yaw in self.plan_uv:
             x, y = (v, u) if self.transposed else (u, v)
             out.append((x, y, float(yaw)))
         return out
@@ -170,8 +203,9 @@ class SweepPolicy:
     def __call__(self, obs: np.ndarray, episode_start: np.ndarray) -> np.ndarray:
         """One action per world, first rule that applies.
 
-        Turn the camera if it is off by more than the tolerance; else step back from a wall
-        closer than 0.6 margins; else correct lateral drift; else move along the pass.
+        Step back from a wall closer than 0.6 margins; else get back to the pass line if
+        off it by more than the tolerance; else turn the camera if it is off by more than the
+        tolerance; else move along the pass.
         Waypoints advance when reached.
         """
         b = obs.shape[0]
@@ -187,30 +221,34 @@ class SweepPolicy:
         n_legs = len(self.plan_uv)
         for _ in range(n_legs):  # skip every waypoint already reached (at most a full round)
             du, dv = self._wu[self.leg] - u, self._wv[self.leg] - v
-            reached = (np.abs(du) <= self.tol_u) & (np.abs(dv) <= self.tol_v)
+            err = _wrap(self._wyaw[self.leg] - yaw)
+            reached = (
+                (np.abs(du) <= self.tol_u)
+                & (np.abs(dv) <= self.tol_v)
+                & (np.abs(err) <= self.yaw_tol)
+            )
             if not reached.any():
                 break
             self.leg = np.where(reached, (self.leg + 1) % n_legs, self.leg)
         du, dv = self._wu[self.leg] - u, self._wv[self.leg] - v
         err = _wrap(self._wyaw[self.leg] - yaw)
-        # A large turn goes through the direction of the nearest end wall, so the camera
-        # sweeps the corner the pass could not see.
-        via = np.where(u > self.u_len / 2, self._u_yaw(+1), self._u_yaw(-1))
-        sense = np.where(np.abs(err) > np.pi / 2, np.sign(_wrap(via - yaw)), np.sign(err))
+        # A large turn keeps the sense planned for it (through the nearest end wall).
+        planned = self._sense[self.leg]
+        sense = np.where((np.abs(err) > np.pi / 2) & (planned != 0), planned, np.sign(err))
         turn = np.where(sense >= 0, YAW_LEFT, YAW_RIGHT)
-        move_v = self._move(+1, "v") * (dv > 0) + self._move(-1, "v") * (dv <= 0)
-        move_u = self._move(+1, "u") * (du > 0) + self._move(-1, "u") * (du <= 0)
-        move = np.where(np.abs(dv) > self.tol_v, move_v, move_u)
+        move_v = np.where(dv > 0, self._move(+1, "v"), self._move(-1, "v"))
+        move_u = np.where(du > 0, self._move(+1, "u"), self._move(-1, "u"))
+        # Off the pass line: get back to it first (the camera does not matter while shifting
+        # between lines); on it: fix the camera, then move along.
+        off_line = np.abs(dv) > self.tol_v
+        action = np.where(off_line, move_v, np.where(np.abs(err) > self.yaw_tol, turn, move_u))
         # Safety first: an overshoot or drift that brought the drone within 0.6 margins of a
         # wall is undone before any move along that wall (motion noise could push it out).
         walls = np.stack([u, self.u_len - u, v, self.v_len - v], axis=1)
-        away = np.array(
-            [self._move(+1, "u"), self._move(-1, "u"), self._move(+1, "v"), self._move(-1, "v")]
-        )
+        away = np.array([self._move(sign, ax) for ax in ("u", "v") for sign in (+1, -1)])
         nearest = np.argmin(walls, axis=1)
         too_close = walls[np.arange(b), nearest] < 0.6 * self.margin
-        move = np.where(too_close, away[nearest], move)
-        return np.where(np.abs(err) > self.yaw_tol, turn, move).astype(np.int64)
+        return np.where(too_close, away[nearest], action).astype(np.int64)
 
     def _u_yaw(self, sign: int) -> float:
         if self.transposed:  # u is y

@@ -98,3 +98,6 @@ class BaselinesConfig(_Strict):
     sweep_yaw_tolerance_deg: float = Field(20.0, gt=0.0, le=180.0)
     """``sweep``: camera drift from perpendicular tolerated before a correcting turn (at
     least 0.55 yaw steps, so a turn always lands inside the tolerance)."""
+    sweep_corner_looks: bool = True
+    """``sweep``: at each pass end turn the camera toward the end wall and back, to see the
+    corner a perpendicular camera misses (a few hover steps per pass)."""
