@@ -87,7 +87,7 @@ def tasks_for(sweep: Sweep, sweep_dir: Path) -> list[TrialTask]:
     return [
         TrialTask(
             trial_id=t.trial_id,
-            trial_dir=sweep_dir / TRIALS_DIR / t.trial_id,
+            trial_dir=sweep_dir.resolve() / TRIALS_DIR / t.trial_id,
             config=t.config.to_dict(),
             params=t.params,
             seed=t.seed,
@@ -244,8 +244,9 @@ def run_status(run_dir: Path) -> str | None:
 
 def has_checkpoint(run_dir: Path) -> bool:
     """The run left at least one checkpoint to resume from."""
-    ckpt = run_dir / "checkpoints"
-    return ckpt.is_dir() and any(ckpt.iterdir())
+    from train.checkpoint import list_checkpoints
+
+    return bool(list_checkpoints(run_dir / "checkpoints"))
 
 
 def training_summary(run_dir: Path) -> dict[str, Any]:
