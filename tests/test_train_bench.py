@@ -1,0 +1,58 @@
+"""The ``train`` benchmark suite: shape and internal consistency of its figures (quick mode)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from dronesearch.bench import DEFAULT_WORLDS, BenchOptions
+from train import bench
+
+ROOT = Path(__file__).resolve().parent.parent
+QUICK = BenchOptions(seconds=0.02, repeat=1, worlds=(1, 2))
+
+
+def test_rows_are_consistent() -> None:
+    rows = bench.run(QUICK)
+    assert [(r["learner"], r["worlds"]) for r in rows] == [
+        ("independent", 1), ("sb3_reference", 1), ("independent", 2), ("sb3_reference", 2),
+    ]  # fmt: skip
+    for ind, ref in zip(rows[::2], rows[1::2], strict=True):
+        for r in (ind, ref):
+            assert r["drones"] == 3 and r["world_steps_per_s"] > 0
+            assert r["agent_transitions_per_s"] == pytest.approx(3 * r["world_steps_per_s"], abs=3)
+        assert ind["vs_reference"] == pytest.approx(
+            ind["world_steps_per_s"] / ref["world_steps_per_s"], rel=0.01
+        )
+        assert ind["paper_budget_s"] == pytest.approx(
+            500 * 900 / ind["world_steps_per_s"], rel=0.01
+        )
+
+
+def test_default_worlds_are_the_issue_s(monkeypatch: pytest.MonkeyPatch) -> None:
+    seen: list[int] = []
+
+    def fake_reference(world: object, learner: object, b: int, opts: BenchOptions) -> float:
+        seen.append(b)
+        return 1.0
+
+    monkeypatch.setattr(bench, "time_reference", fake_reference)
+    monkeypatch.setattr(bench, "time_independent", lambda w, lrn, b, o: 1.0)
+    bench.run(BenchOptions(worlds=DEFAULT_WORLDS))
+    assert seen == [1, 16, 64]
+
+
+def test_cli_json() -> None:
+    proc = subprocess.run(
+        [sys.executable, "-m", "dronesearch", "bench", "--suite", "train", "--json",
+         "--seconds", "0.01", "--repeat", "1", "--worlds", "1"],
+        capture_output=True, text=True, cwd=ROOT, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["suite"] == "train"
+    assert {r["learner"] for r in out["results"]} == {"independent", "sb3_reference"}

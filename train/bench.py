@@ -1,0 +1,133 @@
+"""``dronesearch bench --suite train``: training throughput of the independent learners.
+
+For 3 drones and 3 targets (the paper's world, ``paper,time`` features) and a
+``fast.yaml``-style learner (A2C, n_steps 32, separate 200-100 ReLU actor and critic), at
+B = 1, 16 and 64 parallel worlds, it times
+
+* ``independent``: ``agents.coordinator.Coordinator.train_iteration()``, i.e. three SB3
+  models in lockstep, each with its own rollout buffer, update and optimizer (the method);
+* ``sb3_reference``: one stock ``stable_baselines3.A2C.learn()`` over a ``TeamVecEnv`` of
+  3 x B single-drone slots of the same batched world, i.e. the cost of SB3 itself for the
+  same number of agent-transitions (one model, one update per rollout).
+
+and reports world-steps/s (joint steps of all worlds; one tick of B worlds = B world-steps)
+and agent-transitions/s (3 per world-step). For ``independent`` rows, ``paper_budget_s`` is
+the projected wall time of the paper's whole training budget (500 episodes x 900 steps =
+450k world-steps) and ``vs_reference`` its agent-transitions/s over the reference's at the
+same B. Each figure is the best of ``--repeat`` timings of at least ``--seconds`` (x4: one
+update is a noisy unit) after a warm-up; other processes on the machine lower it.
+``--seconds 0.1 --repeat 1 --worlds 1,4`` makes a quick check.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import torch
+
+from agents.config import LearnerConfig
+from dronesearch.bench import DEFAULT_WORLDS, BenchOptions
+from envs.config import WorldConfig
+
+TRAIN_WORLDS = (1, 16, 64)
+"""Parallel worlds measured unless ``--worlds`` says otherwise."""
+PAPER_BUDGET_WORLD_STEPS = 500 * 900
+"""The paper's training budget: 500 episodes of 900 steps."""
+SECONDS_FACTOR = 4.0
+"""A timing lasts at least ``opts.seconds`` times this (an update is a coarse unit)."""
+
+
+def bench_world() -> WorldConfig:
+    """The paper's team and area, with the ``time`` feature as in ``fast.yaml``."""
+    return WorldConfig(n_drones=3, n_targets=3, observation={"features": ["paper", "time"]})
+
+
+def bench_learner() -> LearnerConfig:
+    """A ``fast.yaml``-style learner: n_steps 32, 200-100 ReLU nets, scaled rewards."""
+    return LearnerConfig(
+        learning_rate=7e-4, n_steps=32, ent_coef=0.01, reward_scale=0.01, vf_coef=0.5
+    )
+
+
+def _best(run_for: Any, opts: BenchOptions) -> float:
+    """Best rate of ``opts.repeat`` calls of ``run_for(seconds) -> (units, elapsed)``."""
+    seconds = opts.seconds * SECONDS_FACTOR
+    return max(units / elapsed for units, elapsed in (run_for(seconds) for _ in range(opts.repeat)))
+
+
+def time_independent(
+    world: WorldConfig, learner: LearnerConfig, n_worlds: int, opts: BenchOptions
+) -> float:
+    """World-steps/s of the coordinator's train_iteration (rollout + every model's update)."""
+    from agents.coordinator import Coordinator
+
+    coord = Coordinator(world, learner, n_worlds=n_worlds, seed=opts.seed)
+    coord.train_iteration()  # warm-up: first-call allocations
+
+    def run_for(seconds: float) -> tuple[float, float]:
+        start_steps, t0 = coord.world_steps, time.perf_counter()
+        while time.perf_counter() - t0 < seconds:
+            coord.train_iteration()
+        return coord.world_steps - start_steps, time.perf_counter() - t0
+
+    return _best(run_for, opts)
+
+
+def time_reference(
+    world: WorldConfig, learner: LearnerConfig, n_worlds: int, opts: BenchOptions
+) -> float:
+    """World-steps/s of one stock SB3 ``A2C.learn()`` over 3 x B single-drone slots."""
+    from stable_baselines3 import A2C
+
+    from agents.factory import policy_kwargs
+    from envs.core import BatchedSearchWorld
+    from envs.vec_env import LockstepWorld, TeamVecEnv
+
+    joint = LockstepWorld(BatchedSearchWorld(world, n_worlds, seed=opts.seed))
+    env = TeamVecEnv(joint.views)
+    model = A2C(
+        "MlpPolicy", env, policy_kwargs=policy_kwargs(learner), seed=opts.seed, device="cpu",
+        verbose=0, **learner.sb3_kwargs(),
+    )  # fmt: skip
+    rollout = learner.n_steps * env.num_envs  # agent-transitions per update
+    t0 = time.perf_counter()
+    model.learn(total_timesteps=rollout, reset_num_timesteps=False)  # warm-up
+    per_update = time.perf_counter() - t0
+
+    def run_for(seconds: float) -> tuple[float, float]:
+        updates = max(1, math.ceil(seconds / max(per_update, 1e-6)))
+        t = time.perf_counter()
+        model.learn(total_timesteps=updates * rollout, reset_num_timesteps=False)
+        elapsed = time.perf_counter() - t
+        return updates * rollout / world.n_drones, elapsed
+
+    return _best(run_for, opts)
+
+
+def run(opts: BenchOptions) -> list[dict[str, Any]]:
+    """The ``train`` suite: independent learners and the SB3 reference at each B."""
+    torch.set_num_threads(1)
+    worlds = TRAIN_WORLDS if opts.worlds == DEFAULT_WORLDS else opts.worlds
+    world, learner = bench_world(), bench_learner()
+    n = world.n_drones
+    rows: list[dict[str, Any]] = []
+    for b in worlds:
+        ref = time_reference(world, learner, b, opts)
+        ind = time_independent(world, learner, b, opts)
+        rows.append(
+            {
+                "bench": "train", "learner": "independent", "drones": n, "worlds": b,
+                "world_steps_per_s": round(ind), "agent_transitions_per_s": round(ind * n),
+                "paper_budget_s": round(PAPER_BUDGET_WORLD_STEPS / ind, 1),
+                "vs_reference": round(ind / ref, 3),
+            }
+        )  # fmt: skip
+        rows.append(
+            {
+                "bench": "train", "learner": "sb3_reference", "drones": n, "worlds": b,
+                "world_steps_per_s": round(ref), "agent_transitions_per_s": round(ref * n),
+            }
+        )  # fmt: skip
+    return rows
