@@ -30,7 +30,9 @@ slots): parameter sharing, a comparison to the paper's independent learners.
 Reproducibility: the run seed derives the world seed and each model's seed
 (``np.random.SeedSequence``); SB3 seeds the global python/numpy/torch generators when a model
 is built, so models are built in drone order, and the loop calls them in a fixed order in one
-thread. ``torch.set_num_threads`` is the caller's choice.
+thread. The coordinator then keeps those generators' states as its own and swaps them in only
+while it works, so code run between iterations (an evaluation, another coordinator) does not
+change the run. ``torch.set_num_threads`` is the caller's choice.
 
 TensorBoard: with ``tensorboard_dir``, each model's SB3 logger writes its scalars under its
 own prefix (``drone_{i}/train/...``, ``drone_{i}/rollout/...``; ``shared/...``) into one
@@ -41,6 +43,7 @@ axis is the model's ``num_timesteps`` (= world steps for independent learners).
 from __future__ import annotations
 
 import contextlib
+import copy
 import io
 import random
 from collections.abc import Iterator
@@ -227,6 +230,12 @@ class Coordinator:
             total = self._total_timesteps(lrn)
             lrn.model._setup_learn(total, None, reset_num_timesteps=True, tb_log_name=lrn.name)
         self.models: list[OnPolicyAlgorithm] = [lrn.model for lrn in self._learners]
+        # The run's own generator states (SB3 samples actions from torch's global generator
+        # and minibatches from numpy's): swapped in while the coordinator works and out again
+        # afterwards, so other code in the process (an evaluation, a second coordinator) never
+        # shifts this run's random numbers.
+        self._rng = _global_rng_state()
+        self._rng_depth = 0
         self.names = names
         self.ticks = 0
         self.iteration = 0
@@ -245,7 +254,7 @@ class Coordinator:
     # -------------------------------------------------------------------------------- loop
     def train_iteration(self) -> IterationResult:
         """One rollout of ``n_steps`` lockstep ticks, then one update of every model."""
-        with _no_distribution_validation():
+        with self._own_rng(), _no_distribution_validation():
             episodes = self.collect_rollout()
             losses = self.update()
         n = self.learner.n_steps
@@ -254,12 +263,29 @@ class Coordinator:
     def collect_rollout(self) -> list[dict[str, Any]]:
         """Fill every model's rollout buffer (``n_steps`` ticks); returns ended episodes."""
         episodes: list[dict[str, Any]] = []
-        for lrn in self._learners:
-            lrn.model.policy.set_training_mode(False)
-            lrn.model.rollout_buffer.reset()
-        for _ in range(self.learner.n_steps):
-            self._tick(episodes)
+        with self._own_rng():
+            for lrn in self._learners:
+                lrn.model.policy.set_training_mode(False)
+                lrn.model.rollout_buffer.reset()
+            for _ in range(self.learner.n_steps):
+                self._tick(episodes)
         return episodes
+
+    @contextlib.contextmanager
+    def _own_rng(self) -> Iterator[None]:
+        """Run with this coordinator's generator states in the global generators."""
+        if self._rng_depth:
+            yield
+            return
+        outside = _global_rng_state()
+        _set_global_rng_state(self._rng)
+        self._rng_depth += 1
+        try:
+            yield
+        finally:
+            self._rng_depth -= 1
+            self._rng = _global_rng_state()
+            _set_global_rng_state(outside)
 
     def _tick(self, episodes: list[dict[str, Any]]) -> None:
         proposals = []
@@ -335,6 +361,10 @@ class Coordinator:
 
     def update(self, names: list[str] | None = None) -> dict[str, float]:
         """Returns/advantages and one ``train()`` of each model (of ``names`` only if given)."""
+        with self._own_rng():
+            return self._update(names)
+
+    def _update(self, names: list[str] | None) -> dict[str, float]:
         self.iteration += 1
         losses: dict[str, float] = {}
         for lrn in self._learners:
@@ -429,11 +459,7 @@ class Coordinator:
             "joint": self.joint.state_dict(),
             "ticks": self.ticks,
             "iteration": self.iteration,
-            "rng": {
-                "numpy": np.random.get_state(),
-                "torch": th.get_rng_state(),
-                "python": random.getstate(),
-            },
+            "rng": copy.deepcopy(self._rng),
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -461,10 +487,7 @@ class Coordinator:
                 lrn.normalizer.load_state_dict(ns)
         self.joint.load_state_dict(state["joint"])
         self.ticks, self.iteration = state["ticks"], state["iteration"]
-        rng = state["rng"]
-        np.random.set_state(rng["numpy"])
-        th.set_rng_state(rng["torch"])
-        random.setstate(rng["python"])
+        self._rng = copy.deepcopy(state["rng"])
 
 
 class _MixedTeam:
@@ -490,6 +513,20 @@ class _MixedTeam:
         for i, policy in self.fixed.items():
             out[:, i] = np.asarray(policy(obs[:, i], episode_start))
         return out
+
+
+def _global_rng_state() -> dict[str, Any]:
+    return {
+        "numpy": np.random.get_state(),
+        "torch": th.get_rng_state(),
+        "python": random.getstate(),
+    }
+
+
+def _set_global_rng_state(state: dict[str, Any]) -> None:
+    np.random.set_state(state["numpy"])
+    th.set_rng_state(state["torch"])
+    random.setstate(state["python"])
 
 
 def _check_step(res: StepResult) -> None:

@@ -110,8 +110,9 @@ def _normalize(adv: th.Tensor, m: th.Tensor, total: th.Tensor) -> th.Tensor:
 
 def _check_finite(loss: th.Tensor, parts: dict[str, th.Tensor]) -> None:
     if not bool(th.isfinite(loss)):
-        detail = ", ".join(f"{k} {float(v):.4g}" for k, v in parts.items())
-        raise NonFiniteError(f"non-finite loss {float(loss)} ({detail}); no update was made")
+        detail = ", ".join(f"{k} {float(v.detach()):.4g}" for k, v in parts.items())
+        msg = f"non-finite loss {float(loss.detach())} ({detail}); no update was made"
+        raise NonFiniteError(msg)
 
 
 def _explained_variance(algo: OnPolicyAlgorithm) -> float:
@@ -151,14 +152,15 @@ class MaskedA2C(_MaskedSetup, A2C):
         self._update_learning_rate(self.policy.optimizer)
         for data in self.rollout_buffer.get(batch_size=None):
             m = data.masks
-            total = m.sum()
+            n_valid = float(m.sum())
+            total = m.sum().clamp(min=1.0)  # an all-masked rollout gives zero losses
             actions = data.actions
             if isinstance(self.action_space, spaces.Discrete):
                 actions = actions.long().flatten()
             values, log_prob, entropy = self.policy.evaluate_actions(data.observations, actions)
             values = values.flatten()
             advantages = data.advantages
-            if self.normalize_advantage:
+            if self.normalize_advantage and n_valid > 1:
                 advantages = _normalize(advantages, m, total)
             policy_loss = -_mean(advantages * log_prob, m, total)
             value_loss = _mean((data.returns - values) ** 2, m, total)
@@ -167,7 +169,7 @@ class MaskedA2C(_MaskedSetup, A2C):
             _check_finite(
                 loss, {"policy": policy_loss, "value": value_loss, "entropy": entropy_loss}
             )
-            if float(total) > 0:  # a rollout with every slot masked makes no update at all
+            if n_valid > 0:  # a rollout with every slot masked makes no update at all
                 self.policy.optimizer.zero_grad()
                 loss.backward()
                 th.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
@@ -179,7 +181,7 @@ class MaskedA2C(_MaskedSetup, A2C):
         self.logger.record("train/entropy_loss", entropy_loss.item())
         self.logger.record("train/policy_loss", policy_loss.item())
         self.logger.record("train/value_loss", value_loss.item())
-        self.logger.record("train/masked_fraction", 1.0 - float(total) / max(m.numel(), 1))
+        self.logger.record("train/masked_fraction", 1.0 - n_valid / max(m.numel(), 1))
 
 
 class MaskedPPO(_MaskedSetup, PPO):
