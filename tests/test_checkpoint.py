@@ -7,7 +7,10 @@ logic alone, in milliseconds; tests/test_resume.py does the same with the real l
 
 from __future__ import annotations
 
+import json
+import os
 import pickle
+import signal
 import types
 from pathlib import Path
 from typing import Any
@@ -19,7 +22,7 @@ from dronesearch.config import load_config
 from dronesearch.errors import UserError
 from train import checkpoint as ckpt
 from train import run as run_mod
-from train.errors import TrainingDivergedError
+from train.errors import TrainingDivergedError, TrainingInterruptedError
 from train.metrics import read_metrics
 
 SMOKE = Path(__file__).resolve().parent.parent / "configs" / "smoke.yaml"
@@ -86,6 +89,7 @@ class _FakeCoordinator:
         self.rng = np.random.default_rng(seed)
         self.ticks = 0
         self.models: list[Any] = []
+        self.resumed = False
 
     @property
     def world_steps(self) -> int:
@@ -184,3 +188,38 @@ def test_nonfinite_stops_and_keeps_last_good_checkpoint(
     names = [p.name for p in ckpt.list_checkpoints(tmp_path / "nan" / "checkpoints")]
     assert names[-1] == "ckpt_000000000512.pkl"
     assert not (tmp_path / "nan" / "models").exists()
+
+
+def test_time_budget_counts_across_resumes(
+    tmp_path: Path, fake: None, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A fake clock: every update takes exactly 1 s, the budget is 10 s over both sessions."""
+    clock = [0.0]
+    healthy = _FakeCoordinator.train_iteration
+
+    def one_second(self: _FakeCoordinator) -> Any:
+        clock[0] += 1.0
+        if self.ticks == 4 * self.n_steps and not self.resumed:
+            os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C during the 5th update
+        return healthy(self)
+
+    def load(self: _FakeCoordinator, state: dict[str, Any]) -> None:
+        self.rng.bit_generator.state, self.ticks = state["rng"], state["ticks"]
+        self.resumed = True
+
+    monkeypatch.setattr(run_mod, "_clock", lambda: clock[0])
+    monkeypatch.setattr(_FakeCoordinator, "train_iteration", one_second)
+    monkeypatch.setattr(_FakeCoordinator, "load_state_dict", load)
+    cfg = load_config(
+        SMOKE, ["train.total_steps=null", "train.time_budget_s=10", "train.tensorboard=false",
+                "train.final_eval_episodes=1"],
+    )  # fmt: skip
+    run_dir = tmp_path / "timed"
+    with pytest.raises(TrainingInterruptedError):
+        run_mod.train_run(cfg, run_dir=run_dir, progress=False)
+    _, state = ckpt.load_latest(run_dir / "checkpoints")
+    assert state["loop"]["elapsed_s"] == 5.0
+    run_mod.resume_run(run_dir, progress=False)
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["wall_time_s"] == 10.0
+    assert summary["ticks"] == 10 * cfg.learner.n_steps  # not 5 + 10 updates

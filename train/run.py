@@ -56,6 +56,10 @@ class LoopState:
     """The budget was reached (a finished run cannot be resumed)."""
 
 
+_clock = time.perf_counter
+"""The trainer's clock (tests substitute a fake one to test time budgets exactly)."""
+
+
 def _coordinator_module() -> Any:
     """``agents.coordinator``, looked up at call time (tests substitute a fake)."""
     return importlib.import_module("agents.coordinator")
@@ -210,7 +214,10 @@ class _Trainer:
             )  # fmt: skip
         try:
             self._loop(cmod, metrics, board)
-            self._finish()
+            try:
+                self._finish()
+            except KeyboardInterrupt:  # the budget's checkpoint is written: resume finishes
+                raise TrainingInterruptedError(self.run_dir, self.last_ckpt, saved=False) from None
         finally:
             metrics.close()
             if board is not None:
@@ -224,18 +231,18 @@ class _Trainer:
         every = tc.checkpoint_every_steps
         next_ckpt = (coord.world_steps // every + 1) * every
         n_agents = self.cfg.world.n_drones
-        base, t0 = loop.elapsed_s, time.perf_counter()
+        base, t0 = loop.elapsed_s, _clock()
         session_steps0 = coord.world_steps
         bar = self._bar()
         with _sigint_flag() as interrupted:
             try:
                 while not self._budget_met():
-                    it0 = time.perf_counter()
+                    it0 = _clock()
                     try:
                         res = coord.train_iteration()
                     except cmod.NonFiniteError as exc:
                         self._diverged(exc)
-                    now = time.perf_counter()
+                    now = _clock()
                     loop.elapsed_s = base + now - t0
                     for ep in res.episodes:
                         record = self._record(ep)
