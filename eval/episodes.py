@@ -17,9 +17,10 @@ from agents.team import TeamPolicy
 from envs.config import WorldConfig
 from envs.core import EPISODE_KEYS, BatchedSearchWorld
 
-EXTRA_KEYS = ("episode", "drone_returns", "targets", "coverage_grid")
+EXTRA_KEYS = ("episode", "drone_returns", "targets", "found", "coverage_grid")
 """Keys returned besides ``EPISODE_KEYS``: the episode index, each drone's return (E, N),
-the target layout (E, T, 2) and the team's coverage grid (E, rows, cols) bool."""
+the target layout (E, T, 2), which targets were found (E, T) and the team's coverage grid
+(E, rows, cols) bool."""
 
 
 def chunk_seed(seed: int, chunk: int) -> int:
@@ -94,4 +95,5 @@ def _play_chunk(
     rows, cols = cfg.grid_shape
     out["coverage_grid"] = sim.coverage[:keep].any(axis=1).reshape(keep, rows, cols)
     out["targets"] = targets
+    out["found"] = sim.found[:keep].copy()
     return out

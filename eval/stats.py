@@ -1,0 +1,129 @@
+"""Statistics of evaluation episodes: per-policy summaries and paired comparisons.
+
+The policies play the same episodes (``eval.episodes``), so a comparison uses the
+per-episode differences: a paired bootstrap confidence interval of the mean difference and
+the Wilcoxon signed-rank test (``scipy.stats.wilcoxon``). Both are exact about what they
+assume: the bootstrap resamples episodes, the Wilcoxon test assumes nothing about the shape
+of the return distribution (team returns are far from normal: clusters at 2700 - 0.3 n,
+1800 - ..., and -1500 for a team that crashed).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from scipy import stats as sps
+
+CONFIDENCE = 0.95
+
+
+def mean_ci(values: np.ndarray, confidence: float = CONFIDENCE) -> dict[str, float]:
+    """Mean, sample std and Student-t confidence interval of the mean (NaNs dropped).
+
+    :returns: ``mean``, ``std``, ``ci_low``, ``ci_high``, ``n``; NaN where undefined (no
+        values, or one value for the std and interval).
+    """
+    v = np.asarray(values, dtype=np.float64)
+    v = v[~np.isnan(v)]
+    n = int(v.size)
+    if n == 0:
+        nan = float("nan")
+        return {"mean": nan, "std": nan, "ci_low": nan, "ci_high": nan, "n": 0}
+    mean = float(v.mean())
+    if n == 1:
+        return {"mean": mean, "std": float("nan"), "ci_low": mean, "ci_high": mean, "n": 1}
+    std = float(v.std(ddof=1))
+    half = float(sps.t.ppf(0.5 + confidence / 2, n - 1)) * std / math.sqrt(n)
+    return {"mean": mean, "std": std, "ci_low": mean - half, "ci_high": mean + half, "n": n}
+
+
+def wilson_ci(successes: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float]:
+    """Wilson score interval of a proportion (sensible at 0 % and 100 %)."""
+    if n == 0:
+        return float("nan"), float("nan")
+    z = float(sps.norm.ppf(0.5 + confidence / 2))
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def paired_bootstrap(
+    a: np.ndarray,
+    b: np.ndarray,
+    n_boot: int = 10_000,
+    seed: int = 0,
+    confidence: float = CONFIDENCE,
+) -> dict[str, float]:
+    """Percentile bootstrap CI of ``mean(a - b)`` resampling episodes (pairs kept together)."""
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    if a.shape != b.shape or a.ndim != 1 or a.size == 0:
+        raise ValueError(f"paired samples must be 1-D of one length, got {a.shape}, {b.shape}")
+    diff = a - b
+    rng = np.random.default_rng(seed)
+    idx = rng.integers(0, diff.size, size=(n_boot, diff.size))
+    means = diff[idx].mean(axis=1)
+    alpha = (1 - confidence) / 2
+    low, high = np.quantile(means, [alpha, 1 - alpha])
+    return {"mean_diff": float(diff.mean()), "ci_low": float(low), "ci_high": float(high)}
+
+
+def wilcoxon_p(a: np.ndarray, b: np.ndarray) -> float:
+    """Two-sided Wilcoxon signed-rank p-value of ``a - b``; 1.0 if all differences are 0."""
+    diff = np.asarray(a, dtype=np.float64) - np.asarray(b, dtype=np.float64)
+    if not np.any(diff != 0):
+        return 1.0
+    return float(sps.wilcoxon(diff, zero_method="wilcox", alternative="two-sided").pvalue)
+
+
+def compare(
+    a: np.ndarray, b: np.ndarray, seed: int = 0, alpha: float = 1 - CONFIDENCE
+) -> dict[str, Any]:
+    """Paired comparison of per-episode values of policy A against policy B.
+
+    ``a_better`` is True when the bootstrap interval of the mean difference lies above 0 and
+    the Wilcoxon test rejects equality at ``alpha``; ``b_better`` the mirror case.
+    """
+    boot = paired_bootstrap(a, b, seed=seed)
+    p = wilcoxon_p(a, b)
+    return {
+        **boot,
+        "wilcoxon_p": p,
+        "a_better": bool(boot["ci_low"] > 0 and p < alpha),
+        "b_better": bool(boot["ci_high"] < 0 and p < alpha),
+    }
+
+
+def summarize(episodes: dict[str, np.ndarray]) -> dict[str, Any]:
+    """Summary of one policy's episodes (the per-episode arrays of ``play_episodes``)."""
+    ret = mean_ci(episodes["team_return"])
+    success = np.asarray(episodes["success"], dtype=bool)
+    n = int(success.size)
+    s_low, s_high = wilson_ci(int(success.sum()), n)
+    steps = np.asarray(episodes["steps"], dtype=np.float64)
+    return {
+        "episodes": n,
+        "team_return": ret,
+        "success_rate": float(success.mean()) if n else float("nan"),
+        "success_ci": [s_low, s_high],
+        "targets_found": mean_ci(episodes["targets_found"])["mean"],
+        "steps_to_find_all": mean_ci(steps[success]),
+        "crashes_per_episode": mean_ci(episodes["crashes"])["mean"],
+        "area_covered": mean_ci(episodes["area_covered"])["mean"],
+        "localisation_error_m": mean_ci(episodes["localisation_error_m"])["mean"],
+    }
+
+
+def json_safe(value: Any) -> Any:
+    """``value`` with NaN and infinities replaced by None and numpy scalars by Python ones."""
+    if isinstance(value, dict):
+        return {k: json_safe(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [json_safe(v) for v in value]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
