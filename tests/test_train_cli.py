@@ -154,12 +154,12 @@ def test_python_m_train_works(tmp_path: Path) -> None:
     assert proc.returncode == 0 and "--resume" in proc.stdout
 
 
-def test_ctrl_c_checkpoints_and_says_how_to_resume(tmp_path: Path) -> None:
+def test_ctrl_c_checkpoints_says_how_to_resume_and_resumes(tmp_path: Path) -> None:
     out = tmp_path / "runs"
-    big = "10000000"  # a budget it never reaches, and no periodic checkpoint
+    # About 2.5 s of training at the smoke config's speed; Ctrl-C comes after ~0.2 s.
     cmd = [sys.executable, "-m", "dronesearch", "train", str(SMOKE), "--out", str(out),
-           "--no-progress", "--set", f"train.total_steps={big}",
-           "--set", f"train.checkpoint_every_steps={big}"]  # fmt: skip
+           "--no-progress", "--set", "train.total_steps=6000",
+           "--set", "train.checkpoint_every_steps=100000"]  # fmt: skip
     proc = subprocess.Popen(
         cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
     )
@@ -185,6 +185,18 @@ def test_ctrl_c_checkpoints_and_says_how_to_resume(tmp_path: Path) -> None:
     assert f"dronesearch train --resume {run}" in stderr
     assert len(list((run / "checkpoints").glob("ckpt_*.pkl"))) == 1
     assert not (run / "summary.json").exists()
+    lines_at_stop = len(read_metrics(run / "metrics.jsonl"))
+
+    proc2 = dronesearch("train", "--resume", str(run), "--no-progress")
+    assert proc2.returncode == 0, proc2.stderr
+    records = read_metrics(run / "metrics.jsonl")
+    assert len(records) > lines_at_stop
+    assert [r["episode"] for r in records] == list(range(len(records)))
+    assert json.loads((run / "summary.json").read_text())["world_steps"] >= 6000
+    assert len((run / "command.txt").read_text().splitlines()) == 2
+    assert len(json.loads((run / "meta.json").read_text())["resumed_utc"]) == 1
+    again = dronesearch("train", "--resume", str(run))
+    assert again.returncode == 2 and "already finished" in again.stderr
 
 
 def test_nan_stops_with_a_clear_error(tmp_path: Path) -> None:

@@ -250,6 +250,8 @@ class _Trainer:
                         if board is not None:
                             board.episode(record, record["world_steps"])
                     loop.metrics_lines = metrics.lines
+                    if res.episodes:
+                        metrics.flush()  # readable while training (tail -f, plots)
                     dt_it = max(now - it0, 1e-9)
                     if board is not None:
                         ws = res.world_steps / dt_it
