@@ -17,7 +17,6 @@ previous checkpoint).
 from __future__ import annotations
 
 import importlib
-import json
 import signal
 import sys
 import time
@@ -30,11 +29,9 @@ from types import FrameType
 from typing import Any
 
 import torch
-import yaml
 from tqdm import tqdm
 
-from dronesearch.config import ExperimentConfig, validate_config
-from dronesearch.errors import ConfigError, UserError
+from dronesearch.config import ExperimentConfig
 from train import checkpoint as ckpt
 from train import rundir
 from train.errors import TrainingDivergedError, TrainingInterruptedError
@@ -92,64 +89,13 @@ def train_run(
 
 def resume_run(run_dir: Path, progress: bool = True, command: list[str] | None = None) -> Path:
     """Continue the run in ``run_dir`` from its newest checkpoint, with its own config."""
-    cfg, path, state = check_resumable(run_dir)
+    cfg, path, state = rundir.check_resumable(run_dir)
     rundir.append_command(run_dir, command if command is not None else ["(resume from Python)"])
     rundir.note_resume(run_dir)
     if progress:
         tqdm.write(f"resuming {run_dir} from {path.name}", file=sys.stderr)
     _Trainer(cfg, run_dir, progress).run(state)
     return run_dir
-
-
-def check_resumable(run_dir: Path) -> tuple[ExperimentConfig, Path, dict[str, Any]]:
-    """Config, checkpoint path and state of a run that can resume; else a clear ``UserError``."""
-    cfg_path = run_dir / rundir.CONFIG
-    if not run_dir.is_dir() or not cfg_path.is_file():
-        raise UserError(f"{run_dir} is not a run folder (no {rundir.CONFIG}); nothing to resume")
-    try:
-        data = yaml.safe_load(cfg_path.read_text())
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{cfg_path}: not valid YAML: {exc}") from None
-    cfg = validate_config(data if isinstance(data, dict) else {}, source=str(cfg_path))
-    try:
-        path, state = ckpt.load_latest(run_dir / rundir.CHECKPOINTS)
-    except ckpt.CheckpointError as exc:
-        raise UserError(
-            f"cannot resume {run_dir}: {exc} (it stopped before its first checkpoint)"
-        ) from None
-    stored = state.get("config")
-    if stored != cfg.to_dict():
-        diff = ", ".join(_diff_keys(stored or {}, cfg.to_dict())) or "(unreadable stored config)"
-        raise UserError(
-            f"cannot resume {run_dir}: its {rundir.CONFIG} differs from the config the run was "
-            f"trained with (changed: {diff}). A resumed run keeps its config; to train with "
-            "another config start a new run."
-        )
-    if state["loop"].get("finished") and _completed(run_dir):
-        raise UserError(f"{run_dir} already finished its budget; nothing to resume")
-    return cfg, path, state
-
-
-def _completed(run_dir: Path) -> bool:
-    """The run wrote its final summary.
-
-    A finished run that crashed in its final evaluation has not: resuming it just saves the
-    models and evaluates.
-    """
-    try:
-        return bool(json.loads((run_dir / rundir.SUMMARY).read_text()).get("status") == "completed")
-    except (OSError, ValueError):
-        return False
-
-
-def _diff_keys(a: Any, b: Any, prefix: str = "") -> list[str]:
-    """Key paths where two nested plain-data configs differ."""
-    if isinstance(a, dict) and isinstance(b, dict):
-        out: list[str] = []
-        for key in sorted(set(a) | set(b)):
-            out += _diff_keys(a.get(key), b.get(key), f"{prefix}{key}.")
-        return out
-    return [] if a == b else [prefix.rstrip(".")]
 
 
 @contextmanager

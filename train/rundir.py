@@ -29,8 +29,9 @@ from typing import Any
 import yaml
 
 import dronesearch
-from dronesearch.config import ExperimentConfig
-from dronesearch.errors import UserError
+from dronesearch.config import ExperimentConfig, validate_config
+from dronesearch.errors import ConfigError, UserError
+from train import checkpoint as ckpt
 
 CONFIG = "config.yaml"
 COMMAND = "command.txt"
@@ -150,3 +151,57 @@ def write_json(path: Path, data: dict[str, Any]) -> None:
     tmp = path.with_name(f".tmp-{path.name}")
     tmp.write_text(json.dumps(data, indent=2) + "\n")
     tmp.replace(path)
+
+
+def check_resumable(run_dir: Path) -> tuple[ExperimentConfig, Path, dict[str, Any]]:
+    """Config, checkpoint path and state of a run that can resume; else a clear ``UserError``."""
+    cfg_path = run_dir / CONFIG
+    if not run_dir.is_dir() or not cfg_path.is_file():
+        raise UserError(f"{run_dir} is not a run folder (no {CONFIG}); nothing to resume")
+    try:
+        data = yaml.safe_load(cfg_path.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{cfg_path}: not valid YAML: {exc}") from None
+    cfg = validate_config(data if isinstance(data, dict) else {}, source=str(cfg_path))
+    try:
+        path, state = ckpt.load_latest(run_dir / CHECKPOINTS)
+    except ckpt.CheckpointError as exc:
+        raise UserError(
+            f"cannot resume {run_dir}: {exc} (it stopped before its first checkpoint)"
+        ) from None
+    stored = state.get("config")
+    if stored != cfg.to_dict():
+        diff = ", ".join(_diff_keys(stored or {}, cfg.to_dict())) or "(unreadable stored config)"
+        raise UserError(
+            f"cannot resume {run_dir}: its {CONFIG} differs from the config the run was "
+            f"trained with (changed: {diff}). A resumed run keeps its config; to train with "
+            "another config start a new run."
+        )
+    if state["loop"].get("finished") and _completed(run_dir):
+        raise UserError(
+            f"{run_dir} already finished its budget; nothing to resume (a resumed run keeps "
+            "its config and budget: to train longer, start a new run)"
+        )
+    return cfg, path, state
+
+
+def _completed(run_dir: Path) -> bool:
+    """The run wrote its final summary.
+
+    A finished run that crashed in its final evaluation has not: resuming it just saves the
+    models and evaluates.
+    """
+    try:
+        return bool(json.loads((run_dir / SUMMARY).read_text()).get("status") == "completed")
+    except (OSError, ValueError):
+        return False
+
+
+def _diff_keys(a: Any, b: Any, prefix: str = "") -> list[str]:
+    """Key paths where two nested plain-data configs differ."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        out: list[str] = []
+        for key in sorted(set(a) | set(b)):
+            out += _diff_keys(a.get(key), b.get(key), f"{prefix}{key}.")
+        return out
+    return [] if a == b else [prefix.rstrip(".")]
