@@ -1,0 +1,42 @@
+# The paper's method (DA2C: an independent SB3 A2C per drone, separate 200-100 ReLU actor and
+# critic) in the paper's world, with what makes it learn well and fast on a CPU:
+# - 64 parallel worlds stepped in lockstep (each drone's model sees 64 x 32 samples per update:
+#   2.7x the throughput of 16 worlds and steadier gradients);
+# - training rewards x 0.01 (reported team returns stay in the paper's units): with raw
+#   rewards (+900 per target, -500 per crash) the critic cannot fit returns in the thousands
+#   and the drones collapse into turning in place (see ../shared/SB3_NOTES.md);
+# - SB3's learning rate 7e-4 and entropy weight 0.01 (the paper: 1e-4, 0.001);
+# - the `time` feature (battery left): each drone learns a time-keyed sweep.
+name: fast
+seed: 0
+world:
+  area_width_m: 60.0
+  area_height_m: 45.0
+  max_steps: 900
+  n_drones: 3
+  n_targets: 3
+  start: corner
+  observation:
+    features: [paper, time]
+learner:
+  algo: A2C
+  sharing: independent
+  learning_rate: 7.0e-4
+  n_steps: 32
+  gamma: 0.99
+  gae_lambda: 1.0
+  ent_coef: 0.01
+  vf_coef: 1.0
+  max_grad_norm: 0.5
+  use_rms_prop: true
+  reward_scale: 0.01
+  normalize_reward: false
+  policy_kwargs:
+    net_arch: {pi: [200, 100], vf: [200, 100]}
+    activation_fn: relu
+train:
+  n_worlds: 64
+  total_episodes: null
+  time_budget_s: 600
+  torch_threads: 1
+  final_eval_episodes: 300
