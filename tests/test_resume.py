@@ -131,3 +131,24 @@ def test_resume_refuses_an_edited_config(reference: Path, tmp_path: Path) -> Non
         run_mod.resume_run(run_dir, progress=False)
     with pytest.raises(UserError, match="not a run folder"):
         run_mod.resume_run(tmp_path, progress=False)
+
+
+def test_tensorboard_after_crash_and_resume_has_no_duplicates(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Events the crashed session logged after its last checkpoint are purged on resume."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    run_dir = tmp_path / "run"
+    sets = [s for s in SETS if not s.startswith("train.tensorboard")]
+    _interrupt_after(monkeypatch, 9, crash=True)
+    with pytest.raises(RuntimeError, match="simulated crash"):
+        run_mod.train_run(load_config(SMOKE, sets), run_dir=run_dir, progress=False)
+    monkeypatch.undo()
+    run_mod.resume_run(run_dir, progress=False)
+    acc = EventAccumulator(str(run_dir / "tb"))
+    acc.Reload()
+    steps = [e.step for e in acc.Scalars("team/return")]
+    assert steps == [r["world_steps"] for r in read_metrics(run_dir / "metrics.jsonl")]
+    throughput = [e.step for e in acc.Scalars("time/world_steps_per_s")]
+    assert throughput == sorted(set(throughput)) and throughput[-1] >= 640
