@@ -19,6 +19,11 @@ open):
   rest of the episode: no moves, no camera, no step cost.
 * Episodes terminate when all targets are found or every drone is inoperative, and are
   truncated at ``max_steps``.
+
+Speed notes: the kinematic state is float32 (SIMD trigonometry is ~10x faster than float64,
+and float32 resolves 4 micrometres at 60 m); the reward accumulators stay float64. The cos and
+sin of heading and yaw are computed once per step (``heading_cs``, ``yaw_cs``) and reused by
+the position update, the camera, the coverage sweep and the observations.
 """
 
 from __future__ import annotations
@@ -27,13 +32,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from envs.camera import CoverageStencil, Sector
 from envs.config import WorldConfig
-from envs.observation import build_observations, observation_bounds
+from envs.observation import ObservationBuilder, observation_bounds
 
 N_ACTIONS = 6
 ACTION_NAMES = ("north", "east", "south", "west", "yaw_left", "yaw_right")
 # Direction of motion of the four move actions, radians from east, counterclockwise.
 MOVE_DIRECTIONS = np.array([np.pi / 2, 0.0, -np.pi / 2, np.pi])
+FLOAT = np.float32
+"""dtype of the kinematic state, the targets and the estimates."""
+_SNAP = FLOAT(1e-7)
 
 EPISODE_KEYS = (
     "team_return",
@@ -46,7 +55,44 @@ EPISODE_KEYS = (
 )
 
 
-@dataclass
+def count(mask: np.ndarray) -> np.ndarray:
+    """Number of True entries along the last axis, as float64.
+
+    A product with a vector of ones: numpy's ``sum``/``any`` over a 2-3 long last axis of a
+    large array are about 5x slower.
+    """
+    return mask @ np.ones(mask.shape[-1])
+
+
+@dataclass(frozen=True)
+class _Constants:
+    """Config numbers as float32 scalars, computed once (the step mixes them with float32)."""
+
+    direction_std: np.float32
+    speed: np.float32
+    speed_std: np.float32
+    yaw_std: np.float32
+    dt: np.float32
+    width: np.float32
+    height: np.float32
+    p_miss: np.float32
+
+    @classmethod
+    def of(cls, cfg: WorldConfig) -> _Constants:
+        f, noise = FLOAT, cfg.noise
+        return cls(
+            direction_std=f(noise.direction_std_rad),
+            speed=f(cfg.speed_mps),
+            speed_std=f(noise.speed_std_mps),
+            yaw_std=f(noise.yaw_std_rad),
+            dt=f(cfg.dt_s),
+            width=f(cfg.area_width_m),
+            height=f(cfg.area_height_m),
+            p_miss=f(cfg.camera.p_miss),
+        )
+
+
+@dataclass(slots=True)
 class StepResult:
     """What one batched step returns. B worlds, N drones, D observation features."""
 
@@ -108,10 +154,20 @@ class BatchedSearchWorld:
         self.obs_low, self.obs_high = observation_bounds(cfg)
         self.obs_dim = int(self.obs_low.shape[0])
         self.track_coverage = track_coverage or "coverage" in cfg.observation.features
-        self._cells = _cell_centres(cfg) if self.track_coverage else None
-        self._half_fov = np.deg2rad(cfg.camera.fov_deg) / 2
-        self._cos_half_fov = np.cos(self._half_fov)
-        self._yaw_step = np.deg2rad(cfg.yaw_step_deg)
+        self._stencil = CoverageStencil(cfg) if self.track_coverage else None
+        # Per-action tables, indexed by the action: is it a move; its direction and turn.
+        yaw_step = np.deg2rad(cfg.yaw_step_deg)
+        self._is_move = np.arange(N_ACTIONS) < 4
+        self._direction = np.append(MOVE_DIRECTIONS, [0.0, 0.0]).astype(FLOAT)
+        self._turn = np.array([0, 0, 0, 0, yaw_step, -yaw_step], dtype=FLOAT)
+        noise = cfg.noise
+        stds = [noise.direction_std_rad, noise.speed_std_mps, noise.yaw_std_rad]
+        self._noise_std = np.array(stds, dtype=FLOAT)[:, None, None]
+        self._k = _Constants.of(cfg)
+        self._area = np.array([cfg.area_width_m, cfg.area_height_m], dtype=FLOAT)
+        self._camera = Sector(cfg)
+        self._ones_n = np.ones(cfg.n_drones)
+        self._observe = ObservationBuilder(cfg)
         self._seed(seed)
         self._allocate()
         self.reset(seed=seed)
@@ -129,37 +185,39 @@ class BatchedSearchWorld:
 
     def _allocate(self) -> None:
         b, n, k = self.n_worlds, self.n_drones, self.n_targets
-        self.pos = np.zeros((b, n, 2))
-        self.heading = np.zeros((b, n))
-        self.speed = np.zeros((b, n))
-        self.yaw = np.zeros((b, n))
+        self.pos = np.zeros((b, n, 2), dtype=FLOAT)
+        self.heading = np.zeros((b, n), dtype=FLOAT)
+        self.speed = np.zeros((b, n), dtype=FLOAT)
+        self.yaw = np.zeros((b, n), dtype=FLOAT)
+        self.heading_cs = np.zeros((2, b, n), dtype=FLOAT)
+        """(2, B, N) cos and sin of ``heading``, updated with it by ``step`` and ``reset``."""
+        self.yaw_cs = np.zeros((2, b, n), dtype=FLOAT)
+        """(2, B, N) cos and sin of ``yaw``, updated with it by ``step`` and ``reset``."""
         self.operative = np.ones((b, n), dtype=bool)
-        self.targets = np.zeros((b, k, 2))
+        self.targets = np.zeros((b, k, 2), dtype=FLOAT)
         self.found = np.zeros((b, k), dtype=bool)
-        self.estimates = np.full((b, k, 2), np.nan)
+        self.estimates = np.full((b, k, 2), np.nan, dtype=FLOAT)
         self.t = np.zeros(b, dtype=np.int64)
         self.ended = np.zeros(b, dtype=bool)
         self.team_return = np.zeros(b)
         self.drone_returns = np.zeros((b, n))
         self.crashes = np.zeros(b, dtype=np.int64)
         self.coverage: np.ndarray | None = None
-        if self._cells is not None:
-            self.coverage = np.zeros((b, n, self._cells.shape[0]), dtype=bool)
+        if self._stencil is not None:
+            self.coverage = np.zeros((b, n, self._stencil.n_cells), dtype=bool)
 
     def reset(self, seed: int | None = None) -> np.ndarray:
         """Start a new episode in every world; returns observations (B, N, D)."""
         if seed is not None:
             self._seed(seed)
-        self._reset_worlds(np.ones(self.n_worlds, dtype=bool))
-        return build_observations(self)
+        self._reset_worlds(np.arange(self.n_worlds))
+        return self._observe(self)
 
-    def _reset_worlds(self, mask: np.ndarray) -> None:
+    def _reset_worlds(self, idx: np.ndarray) -> None:
+        """Start a new episode in the worlds ``idx`` (an index array)."""
         cfg = self.cfg
-        m = int(mask.sum())
-        if m == 0:
-            return
+        m, n = idx.size, self.n_drones
         w, h, margin = cfg.area_width_m, cfg.area_height_m, cfg.start_margin_m
-        n = self.n_drones
         if cfg.start == "corner":
             pos = np.broadcast_to([margin, margin], (m, n, 2))
             yaw = np.full((m, n), np.arctan2(h, w))  # facing into the area, along the diagonal
@@ -171,91 +229,117 @@ class BatchedSearchWorld:
             low, high = [margin, margin], [w - margin, h - margin]
             pos = self.layout_rng.uniform(low, high, size=(m, n, 2))
             yaw = self.layout_rng.uniform(-np.pi, np.pi, size=(m, n))
-        self.pos[mask] = pos
-        self.yaw[mask] = yaw
-        self.heading[mask] = yaw
-        self.speed[mask] = 0.0
-        self.operative[mask] = True
-        self.targets[mask] = self.layout_rng.uniform([0.0, 0.0], [w, h], size=(m, self.n_targets, 2))
-        self.found[mask] = False
-        self.estimates[mask] = np.nan
-        self.t[mask] = 0
-        self.ended[mask] = False
-        self.team_return[mask] = 0.0
-        self.drone_returns[mask] = 0.0
-        self.crashes[mask] = 0
+        self.pos[idx] = pos
+        self.yaw[idx] = yaw
+        self.heading[idx] = yaw
+        cs = np.stack([np.cos(yaw), np.sin(yaw)])
+        self.yaw_cs[:, idx] = cs
+        self.heading_cs[:, idx] = cs
+        self.speed[idx] = 0.0
+        self.operative[idx] = True
+        self.targets[idx] = self.layout_rng.uniform([0.0, 0.0], [w, h], size=(m, self.n_targets, 2))
+        self.found[idx] = False
+        self.estimates[idx] = np.nan
+        self.t[idx] = 0
+        self.ended[idx] = False
+        self.team_return[idx] = 0.0
+        self.drone_returns[idx] = 0.0
+        self.crashes[idx] = 0
         if self.coverage is not None:
-            self.coverage[mask] = False
-            self._sweep_coverage(mask[:, None] & self.operative)
+            self.coverage[idx] = False
+            self._sweep_coverage(np.ones((m, n), dtype=bool), idx)
 
     # ------------------------------------------------------------------------------- step
     def validate_actions(self, actions: np.ndarray) -> np.ndarray:
         """Check a (B, N) integer action array; raise ``ValueError`` naming the bad drone."""
         a = np.asarray(actions)
-        expected = (self.n_worlds, self.n_drones)
-        if a.shape != expected:
-            raise ValueError(f"actions must have shape {expected} (worlds, drones), got {a.shape}")
-        if a.dtype.kind not in "iu":
-            if a.dtype.kind != "f" or not np.all(np.isfinite(a)) or np.any(a != np.round(a)):
-                bad = np.argwhere(~np.isfinite(a) | (a != np.round(a))) if a.dtype.kind == "f" else []
-                where = f" (world {bad[0][0]}, drone_{bad[0][1]}: {a[tuple(bad[0])]!r})" if len(bad) else ""
-                raise ValueError(f"actions must be integers in [0, {N_ACTIONS - 1}], got dtype {a.dtype}{where}")
-        out = np.where((a < 0) | (a >= N_ACTIONS))
-        if out[0].size:
-            wi, di = int(out[0][0]), int(out[1][0])
+        if a.shape != (self.n_worlds, self.n_drones):
             raise ValueError(
-                f"action of drone_{di} in world {wi} is {a[wi, di]!r}; allowed: 0..{N_ACTIONS - 1} "
-                f"({', '.join(ACTION_NAMES)})"
+                f"actions must have shape {(self.n_worlds, self.n_drones)} (worlds, drones), "
+                f"got {a.shape}"
             )
-        return a.astype(np.int64, copy=False)
+        # One reduction checks both ends: viewed as unsigned, negative integers are huge.
+        if a.dtype.kind in "iu" and a.view(f"u{a.itemsize}").max() < N_ACTIONS:
+            return a
+        if a.dtype.kind in "iu":
+            bad = (a < 0) | (a >= N_ACTIONS)
+        elif a.dtype.kind == "f":
+            bad = ~np.isin(a, np.arange(N_ACTIONS))  # NaN, fractions and out-of-range values
+            if not bad.any():
+                return a.astype(np.int64)
+        else:  # strings, booleans, objects: every entry has the wrong type
+            bad = np.ones(a.shape, dtype=bool)
+        wi, di = (int(i) for i in np.argwhere(bad)[0])
+        raise ValueError(
+            f"action of drone_{di} in world {wi} is {a[wi, di]!r} (dtype {a.dtype}); allowed: "
+            f"integers 0..{N_ACTIONS - 1} ({', '.join(ACTION_NAMES)})"
+        )
 
     def step(self, actions: np.ndarray) -> StepResult:
         """Apply one joint action (B, N) to every world and return the outcome."""
         a = self.validate_actions(actions)
-        cfg = self.cfg
+        cfg, k = self.cfg, self._k
         live = ~self.ended
         acted = self.operative & live[:, None]
-        b, n = a.shape
 
-        # Dynamics: fixed-size draws every step, whatever the actions.
-        noise = self.rng.standard_normal((3, b, n))
-        move = acted & (a < 4)
-        turn = acted & (a >= 4)
-        desired = MOVE_DIRECTIONS[np.minimum(a, 3)]
-        self.heading = np.where(move, desired + cfg.noise.direction_std_rad * noise[0], self.heading)
-        speed = np.maximum(cfg.speed_mps + cfg.noise.speed_std_mps * noise[1], 0.0)
-        self.speed = np.where(move, speed, 0.0)
-        turn_by = np.where(a == 4, self._yaw_step, -self._yaw_step)
-        yaw = self.yaw + np.where(turn, turn_by, 0.0) + np.where(acted, cfg.noise.yaw_std_rad * noise[2], 0.0)
-        self.yaw = (yaw + np.pi) % (2 * np.pi) - np.pi
-        step_len = self.speed * cfg.dt_s
-        self.pos[..., 0] += step_len * np.cos(self.heading)
-        self.pos[..., 1] += step_len * np.sin(self.heading)
+        # Dynamics: a fixed-size draw every step, whatever the actions: noise on direction,
+        # speed and yaw, scaled by their stds.
+        noise = self.rng.standard_normal((3, *a.shape), dtype=FLOAT)
+        noise *= self._noise_std
+        move = acted & self._is_move[a]
+        self.heading = np.where(move, self._direction[a] + noise[0], self.heading)
+        self.speed = np.where(move, np.maximum(noise[1] + k.speed, 0), FLOAT(0))
+        # A turn action rotates the camera while the drone hovers; the yaw is perturbed on
+        # every step of an operative drone, then wrapped to (-pi, pi] by arctan2.
+        yaw = self.yaw + np.where(acted, self._turn[a] + noise[2], FLOAT(0))
+        np.cos(yaw, out=self.yaw_cs[0])
+        np.sin(yaw, out=self.yaw_cs[1])
+        self.yaw = np.arctan2(self.yaw_cs[1], self.yaw_cs[0])
+        np.cos(self.heading, out=self.heading_cs[0])
+        np.sin(self.heading, out=self.heading_cs[1])
+        # float32 cos(pi/2) is -4e-8, not 0: snap such components so that noise-free moves
+        # are exact and a drone flying along a wall does not drift out of the area.
+        np.copyto(self.heading_cs, FLOAT(0), where=np.abs(self.heading_cs) < _SNAP)
+        self.pos += (self.speed * k.dt)[..., None] * self.heading_cs.transpose(1, 2, 0)
 
-        x, y = self.pos[..., 0], self.pos[..., 1]
-        crashed = acted & ((x < 0.0) | (x > cfg.area_width_m) | (y < 0.0) | (y > cfg.area_height_m))
-        self.operative &= ~crashed
-        self.speed[crashed] = 0.0
-        looking = acted & ~crashed
+        outside = (self.pos < 0) | (self.pos > self._area)
+        crashed = acted & (outside[..., 0] | outside[..., 1])
+        any_crash = bool(crashed.any())
+        looking = acted & ~crashed if any_crash else acted
+        if any_crash:
+            self.operative &= ~crashed
+            self.speed[crashed] = 0.0
 
         newly = self._detect(looking)
         if self.coverage is not None:
             self._sweep_coverage(looking)
 
+        # Rewards: each drone gets the shared reward plus its individual reward while it is
+        # operative; a drone's episode ends at its crash, it earns nothing afterwards.
         r = cfg.reward
-        shared = r.target_found * newly.sum(axis=1)
-        individual = -r.step_cost * acted - r.crash_penalty * crashed
-        # A drone's episode ends at its crash: it earns nothing (shared or not) afterwards.
-        rewards = np.where(acted, shared[:, None] + individual, 0.0)
-        self.t += live
-        self.team_return += shared + individual.sum(axis=1)
+        individual = np.where(acted, -r.step_cost, 0.0)
+        if any_crash:
+            individual -= r.crash_penalty * crashed
+            self.crashes += count(crashed).astype(np.int64)
+        self.team_return += individual @ self._ones_n
+        if newly is None:
+            shared, rewards = np.zeros(self.n_worlds), individual
+        else:
+            shared = r.target_found * count(newly)
+            rewards = individual + shared[:, None] * acted
+            self.team_return += shared
         self.drone_returns += rewards
-        self.crashes += crashed.sum(axis=1)
+        self.t += live
 
-        terminated = live & (self.found.all(axis=1) | ~self.operative.any(axis=1))
+        # Found targets and crashes are the only ways to terminate.
+        terminated = np.zeros(self.n_worlds, dtype=bool)
+        if newly is not None:
+            terminated |= count(self.found) == self.n_targets
+        if any_crash:
+            terminated |= count(self.operative) == 0
+        terminated &= live
         truncated = live & ~terminated & (self.t >= cfg.max_steps)
-        done = terminated | truncated
-        final_obs = build_observations(self)
+        final_obs = self._observe(self)
         result = StepResult(
             obs=final_obs,
             final_obs=final_obs,
@@ -266,64 +350,74 @@ class BatchedSearchWorld:
             terminated=terminated,
             truncated=truncated,
         )
+        done = terminated | truncated
         if done.any():
-            result.episodes = self._episode_stats(done)
+            idx = np.flatnonzero(done)
+            result.episodes = self._episode_stats(idx)
             if self.autoreset:
-                self._reset_worlds(done)
+                self._reset_worlds(idx)
                 result.obs = final_obs.copy()
-                result.obs[done] = build_observations(self)[done]
+                result.obs[idx] = self._observe(self, idx)
             else:
-                self.ended |= done
+                self.ended[idx] = True
         return result
 
-    def _detect(self, looking: np.ndarray) -> np.ndarray:
-        """Mark targets inside an operative drone's camera sector as found; (B, T) new ones."""
-        cam = self.cfg.camera
-        rel = self.targets[:, None, :, :] - self.pos[:, :, None, :]  # (B, N, T, 2)
-        dist = np.sqrt(rel[..., 0] ** 2 + rel[..., 1] ** 2)
-        along = rel[..., 0] * np.cos(self.yaw)[..., None] + rel[..., 1] * np.sin(self.yaw)[..., None]
-        in_view = (dist <= cam.range_m) & (along >= dist * self._cos_half_fov - 1e-12)
-        if self._half_fov >= np.pi:
-            in_view = dist <= cam.range_m
-        hit = self.rng.random(in_view.shape) >= cam.p_miss
-        seen = in_view & hit & looking[:, :, None] & ~self.found[:, None, :]
-        newly = seen.any(axis=1)
-        if newly.any():
-            self._estimate(newly, seen, rel, dist)
-            self.found |= newly
+    def _detect(self, looking: np.ndarray) -> np.ndarray | None:
+        """Mark targets in an operative drone's camera sector as found.
+
+        Returns the (B, T) newly found targets, or None if no world found one.
+        """
+        # Offsets from every drone to every target, drone-major (N, B, T) so that the "any
+        # drone saw it" reduction runs over the leading axis (fast in numpy).
+        # order="C" makes the result drone-major in memory too.
+        x, y = self.pos[..., 0].T[..., None], self.pos[..., 1].T[..., None]
+        dx = np.subtract(self.targets[None, :, :, 0], x, order="C")
+        dy = np.subtract(self.targets[None, :, :, 1], y, order="C")
+        yaw_cos, yaw_sin = self.yaw_cs[0].T[..., None], self.yaw_cs[1].T[..., None]
+        in_view = self._camera.contains(dx, dy, yaw_cos, yaw_sin)
+        hit = self.rng.random(in_view.shape, dtype=FLOAT) >= self._k.p_miss  # drawn every step
+        if not in_view.any():
+            return None
+        in_view &= hit
+        in_view &= looking.T[..., None]
+        seen = in_view & ~self.found
+        newly = np.logical_or.reduce(seen, axis=0)
+        if not newly.any():
+            return None
+        self._estimate(newly, seen, dx, dy)
+        self.found |= newly
         return newly
 
-    def _estimate(self, newly: np.ndarray, seen: np.ndarray, rel: np.ndarray, dist: np.ndarray) -> None:
-        """Estimate newly found targets' positions from GPS plus noisy range and bearing."""
+    def _estimate(
+        self, newly: np.ndarray, seen: np.ndarray, dx: np.ndarray, dy: np.ndarray
+    ) -> None:
+        """Estimate newly found targets' positions from GPS plus noisy range and bearing.
+
+        ``seen``, ``dx`` and ``dy`` are drone-major (N, B, T), as in ``_detect``.
+        """
         cam = self.cfg.camera
         wi, ti = np.nonzero(newly)
-        di = np.argmax(seen[wi, :, ti], axis=1)  # the lowest-index drone that saw it
-        d = rel[wi, di, ti]
-        rng_m = dist[wi, di, ti] + cam.range_noise_std_m * self.estimate_rng.standard_normal(wi.size)
-        bearing = np.arctan2(d[:, 1], d[:, 0]) + np.deg2rad(
-            cam.bearing_noise_std_deg
-        ) * self.estimate_rng.standard_normal(wi.size)
+        di = np.argmax(seen[:, wi, ti], axis=0)  # the lowest-index drone that saw it
+        ex, ey = dx[di, wi, ti].astype(np.float64), dy[di, wi, ti].astype(np.float64)
+        noise = self.estimate_rng.standard_normal((2, wi.size))
+        rng_m = np.hypot(ex, ey) + cam.range_noise_std_m * noise[0]
+        bearing = np.arctan2(ey, ex) + np.deg2rad(cam.bearing_noise_std_deg) * noise[1]
         origin = self.pos[wi, di]
         self.estimates[wi, ti, 0] = origin[:, 0] + rng_m * np.cos(bearing)
         self.estimates[wi, ti, 1] = origin[:, 1] + rng_m * np.sin(bearing)
 
-    def _sweep_coverage(self, looking: np.ndarray) -> None:
+    def _sweep_coverage(self, looking: np.ndarray, idx: np.ndarray | None = None) -> None:
         """Add the cells whose centre lies in each looking drone's camera sector."""
-        assert self.coverage is not None and self._cells is not None
-        cells = self._cells
-        rel_x = cells[None, None, :, 0] - self.pos[..., 0:1]
-        rel_y = cells[None, None, :, 1] - self.pos[..., 1:2]
-        dist = np.sqrt(rel_x**2 + rel_y**2)
-        along = rel_x * np.cos(self.yaw)[..., None] + rel_y * np.sin(self.yaw)[..., None]
-        inside = dist <= self.cfg.camera.range_m
-        if self._half_fov < np.pi:
-            inside &= along >= dist * self._cos_half_fov - 1e-12
-        self.coverage |= inside & looking[..., None]
+        assert self.coverage is not None and self._stencil is not None
+        sel = slice(None) if idx is None else idx
+        world, drone, cell = self._stencil.swept(self.pos[sel], self.yaw_cs[:, sel], looking)
+        if idx is not None:
+            world = idx[world]
+        self.coverage[world, drone, cell] = True
 
-    def _episode_stats(self, done: np.ndarray) -> dict[str, np.ndarray]:
-        idx = np.nonzero(done)[0]
+    def _episode_stats(self, idx: np.ndarray) -> dict[str, np.ndarray]:
         found = self.found[idx]
-        err = np.linalg.norm(self.estimates[idx] - self.targets[idx], axis=-1)
+        err = np.linalg.norm(self.estimates[idx] - self.targets[idx], axis=-1).astype(np.float64)
         n_found = found.sum(axis=1)
         with np.errstate(invalid="ignore"):
             loc_err = np.where(n_found > 0, np.nansum(err, axis=1) / np.maximum(n_found, 1), np.nan)
@@ -343,12 +437,3 @@ class BatchedSearchWorld:
             "localisation_error_m": loc_err,
             "drone_returns": self.drone_returns[idx].copy(),
         }
-
-
-def _cell_centres(cfg: WorldConfig) -> np.ndarray:
-    """(rows * cols, 2) centres of the coverage grid, row-major from the south-west corner."""
-    rows, cols = cfg.grid_shape
-    xs = (np.arange(cols) + 0.5) * cfg.area_width_m / cols
-    ys = (np.arange(rows) + 0.5) * cfg.area_height_m / rows
-    gx, gy = np.meshgrid(xs, ys)
-    return np.stack([gx.ravel(), gy.ravel()], axis=1)

@@ -102,44 +102,69 @@ def observation_bounds(cfg: WorldConfig) -> tuple[np.ndarray, np.ndarray]:
     return low, high
 
 
-def build_observations(world: BatchedSearchWorld) -> np.ndarray:
-    """Observations of every drone in every world, shape (B, N, D), float32."""
-    cfg = world.cfg
-    parts: list[np.ndarray] = []
-    for group in cfg.observation.features:
-        if group == "paper":
-            parts.append(_paper_features(world))
-        elif group == "time":
-            left = 1.0 - world.t / cfg.max_steps
-            parts.append(np.broadcast_to(left[:, None, None], (world.n_worlds, cfg.n_drones, 1)))
-        elif group == "coverage":
-            assert world.coverage is not None
-            parts.append(world.coverage)
-    return np.concatenate(parts, axis=2, dtype=np.float32)
+class ObservationBuilder:
+    """Builds every drone's observation, shape (B, N, D) float32, for one config.
+
+    Constants are computed once. The ``paper`` features are computed feature-major, one
+    contiguous (B, N) plane each (numpy is fastest there), then copied into the (B, N, D)
+    result in one go; the cos and sin of heading and yaw are the world's cached
+    ``heading_cs`` and ``yaw_cs``.
+    """
+
+    def __init__(self, cfg: WorldConfig) -> None:
+        self.cfg = cfg
+        self.dim = len(observation_layout(cfg))
+        size = np.array([cfg.area_width_m, cfg.area_height_m], dtype=np.float32)
+        self.size = size[:, None, None]
+        self.inv_size = (1.0 / size).astype(np.float32)[:, None, None]
+        self.cap = np.float32(cfg.observation.wall_distance_cap_m)
+        self.inv_cap = np.float32(1.0 / cfg.observation.wall_distance_cap_m)
+        self.inv_speed = np.float32(1.0 / cfg.speed_mps)
+        self.per_target = np.full(cfg.n_targets, 1.0 / cfg.n_targets)
+
+    def __call__(self, world: BatchedSearchWorld, worlds: np.ndarray | None = None) -> np.ndarray:
+        """Observations of all worlds, or of the worlds in the index array ``worlds``."""
+        sel = slice(None) if worlds is None else worlds
+        pos = world.pos[sel]
+        out = np.empty((*pos.shape[:2], self.dim), dtype=np.float32)
+        i = 0
+        for group in self.cfg.observation.features:
+            if group == "paper":
+                out[..., i : i + len(PAPER_FEATURES)] = self._paper(world, sel, pos)
+                i += len(PAPER_FEATURES)
+            elif group == "time":
+                out[..., i] = (1.0 - world.t[sel] / self.cfg.max_steps)[:, None]
+                i += 1
+            elif group == "coverage":
+                assert world.coverage is not None
+                cells = world.coverage.shape[2]
+                out[..., i : i + cells] = world.coverage[sel]
+                i += cells
+        return out
+
+    def _paper(
+        self, world: BatchedSearchWorld, sel: slice | np.ndarray, pos: np.ndarray
+    ) -> np.ndarray:
+        """The ``paper`` features as a (M, N, 12) view of feature-major planes (12, M, N)."""
+        planes = np.empty((len(PAPER_FEATURES), *pos.shape[:2]), dtype=np.float32)
+        xy = planes[0:2]  # first in metres, clipped to the area (a crashed drone is shown on
+        np.maximum(pos.transpose(2, 0, 1), 0.0, out=xy)  # the wall it crossed), then scaled
+        np.minimum(xy, self.size, out=xy)
+        planes[2:4] = world.heading_cs[:, sel]
+        np.multiply(world.speed[sel], self.inv_speed, out=planes[4])
+        np.minimum(planes[4], 2.0, out=planes[4])
+        planes[5:7] = world.yaw_cs[:, sel]
+        walls = planes[7:11]  # west, east, south, north
+        walls[0::2] = xy
+        np.subtract(self.size, xy, out=walls[1::2])
+        np.minimum(walls, self.cap, out=walls)
+        walls *= self.inv_cap
+        xy *= self.inv_size
+        # found / n_targets as a product (numpy's mean over a 3-long axis is slower)
+        planes[11] = (world.found[sel] @ self.per_target)[:, None]
+        return planes.transpose(1, 2, 0)
 
 
-def _paper_features(world: BatchedSearchWorld) -> np.ndarray:
-    cfg = world.cfg
-    w, h = cfg.area_width_m, cfg.area_height_m
-    cap = cfg.observation.wall_distance_cap_m
-    x = np.clip(world.pos[..., 0], 0.0, w)
-    y = np.clip(world.pos[..., 1], 0.0, h)
-    found = world.found.mean(axis=1)
-    feats = np.stack(
-        (
-            x / w,
-            y / h,
-            np.cos(world.heading),
-            np.sin(world.heading),
-            np.minimum(world.speed / cfg.speed_mps, 2.0),
-            np.cos(world.yaw),
-            np.sin(world.yaw),
-            np.minimum(x, cap) / cap,
-            np.minimum(w - x, cap) / cap,
-            np.minimum(y, cap) / cap,
-            np.minimum(h - y, cap) / cap,
-            np.broadcast_to(found[:, None], x.shape),
-        ),
-        axis=2,
-    )
-    return feats
+def build_observations(world: BatchedSearchWorld, worlds: np.ndarray | None = None) -> np.ndarray:
+    """Observations of every drone in every world (or in ``worlds``), (B, N, D) float32."""
+    return ObservationBuilder(world.cfg)(world, worlds)
