@@ -30,9 +30,10 @@ slots): parameter sharing, a comparison to the paper's independent learners.
 Reproducibility: the run seed derives the world seed and each model's seed
 (``np.random.SeedSequence``); SB3 seeds the global python/numpy/torch generators when a model
 is built, so models are built in drone order, and the loop calls them in a fixed order in one
-thread. The coordinator then keeps those generators' states as its own and swaps them in only
-while it works, so code run between iterations (an evaluation, another coordinator) does not
-change the run. ``torch.set_num_threads`` is the caller's choice.
+thread. The coordinator then keeps those generators' states as its own, gives the caller's
+states back, and swaps its own in only while it works: code run between iterations (an
+evaluation, another coordinator) does not change the run, and the run leaves the process's
+generators as it found them. ``torch.set_num_threads`` is the caller's choice.
 
 TensorBoard: with ``tensorboard_dir``, each model's SB3 logger writes its scalars under its
 own prefix (``drone_{i}/train/...``, ``drone_{i}/rollout/...``; ``shared/...``) into one
@@ -192,6 +193,7 @@ class Coordinator:
         total_world_steps: int | None = None,
     ) -> None:
         self.world_cfg, self.learner, self.n_worlds, self.seed = world, learner, n_worlds, seed
+        outside = _global_rng_state()  # SB3 reseeds the global generators: restored below
         self.log_interval = log_interval
         teammates = dict(teammates or {})
         bad = sorted(set(teammates) - set(range(world.n_drones)))
@@ -236,6 +238,7 @@ class Coordinator:
         # shifts this run's random numbers.
         self._rng = _global_rng_state()
         self._rng_depth = 0
+        _set_global_rng_state(outside)
         self.names = names
         self.ticks = 0
         self.iteration = 0

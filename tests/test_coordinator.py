@@ -169,8 +169,14 @@ def run(c: Coordinator, k: int):
 
 
 def test_same_seed_same_run_other_seed_other_run():
+    np.random.seed(123)
+    th.manual_seed(123)
+    outside = (np.random.get_state()[1].copy(), th.get_rng_state().clone())
+    # Interleaved on purpose: each coordinator keeps its own generator states.
     a, b = (Coordinator(WORLD, learner(), n_worlds=4, seed=7) for _ in range(2))
     ea, eb = run(a, 4), run(b, 4)
+    assert np.array_equal(np.random.get_state()[1], outside[0])  # global generators untouched
+    assert th.equal(th.get_rng_state(), outside[1])
     assert same_episodes(ea, eb) and len(ea) > 0
     assert all(same(params(x), params(y)) for x, y in zip(a.models, b.models, strict=True))
     c = Coordinator(WORLD, learner(), n_worlds=4, seed=8)
