@@ -12,14 +12,13 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
-import torch
-from stable_baselines3 import A2C, PPO
-from stable_baselines3.common.base_class import BaseAlgorithm
-from stable_baselines3.common.distributions import CategoricalDistribution
-from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
+
+if TYPE_CHECKING:  # torch and SB3 load only with a learned team (baseline CLIs start fast)
+    from stable_baselines3.common.base_class import BaseAlgorithm
+    from stable_baselines3.common.policies import BasePolicy
 
 DronePolicy = Callable[[np.ndarray, np.ndarray], np.ndarray]
 """One drone in every world: (obs (B, D), episode_start (B,)) -> actions (B,).
@@ -27,7 +26,15 @@ DronePolicy = Callable[[np.ndarray, np.ndarray], np.ndarray]
 The same signature as ``envs.vec_env.TeammatePolicy``, so a baseline can be a fixed teammate
 of learners during training."""
 
-ALGOS: dict[str, type[BaseAlgorithm]] = {"A2C": A2C, "PPO": PPO}
+ALGOS = ("A2C", "PPO")
+"""SB3 algorithms whose saved models ``LearnedTeam.load`` reads."""
+
+
+def _algo_class(name: str) -> type[BaseAlgorithm]:
+    from stable_baselines3 import A2C, PPO
+
+    classes: dict[str, type[BaseAlgorithm]] = {"A2C": A2C, "PPO": PPO}
+    return classes[name]
 
 
 @runtime_checkable
@@ -63,6 +70,8 @@ class LearnedTeam:
     """
 
     def __init__(self, policies: Sequence[BasePolicy | BaseAlgorithm], seed: int = 0) -> None:
+        from stable_baselines3.common.base_class import BaseAlgorithm
+
         if not policies:
             raise ValueError("LearnedTeam needs at least one policy")
         self.policies: list[BasePolicy] = [
@@ -72,6 +81,8 @@ class LearnedTeam:
         self.seed = seed
         self.rng = _child_rng(seed, 0)
         groups: dict[int, list[int]] = {}
+        for p in self.policies:
+            p.set_training_mode(False)  # evaluation mode (no dropout / batch-norm updates)
         for i, p in enumerate(self.policies):
             groups.setdefault(id(p), []).append(i)
         self._groups = [(self.policies[idx[0]], idx) for idx in groups.values()]
@@ -106,19 +117,29 @@ class LearnedTeam:
     def _group_actions(
         self, policy: BasePolicy, obs: np.ndarray, deterministic: bool
     ) -> np.ndarray:
+        import torch
+        from stable_baselines3.common.distributions import CategoricalDistribution
+        from stable_baselines3.common.policies import ActorCriticPolicy
+
         if not isinstance(policy, ActorCriticPolicy):
             acts, _ = policy.predict(obs, deterministic=deterministic)
             return np.asarray(acts, dtype=np.int64)
-        policy.set_training_mode(False)
+        if not isinstance(policy.action_dist, CategoricalDistribution):
+            acts, _ = policy.predict(obs, deterministic=deterministic)
+            return np.asarray(acts, dtype=np.int64)
+        # The actor's forward pass of ``get_distribution`` without building a torch
+        # Categorical (its argument checks cost more than the small MLP).
         with torch.no_grad():
             tensor, _ = policy.obs_to_tensor(obs)
-            dist = policy.get_distribution(tensor)
-            if not isinstance(dist, CategoricalDistribution):
-                acts, _ = policy.predict(obs, deterministic=deterministic)
-                return np.asarray(acts, dtype=np.int64)
-            probs = dist.distribution.probs.cpu().numpy()
+            features = policy.extract_features(tensor, policy.pi_features_extractor)
+            if isinstance(features, tuple):  # separate actor/critic extractors
+                features = features[0]
+            logits = policy.action_net(policy.mlp_extractor.forward_actor(features))
+        z = logits.cpu().numpy().astype(np.float64)
         if deterministic:
-            return np.argmax(probs, axis=1).astype(np.int64)
+            return np.argmax(z, axis=1).astype(np.int64)
+        probs = np.exp(z - z.max(axis=1, keepdims=True))
+        probs /= probs.sum(axis=1, keepdims=True)
         # Inverse-CDF sampling with our own generator (one uniform per drone per world).
         u = self.rng.random(size=(probs.shape[0], 1))
         cdf = np.cumsum(probs, axis=1)
@@ -134,7 +155,7 @@ class LearnedTeam:
         if algo not in ALGOS:
             raise ValueError(f"unknown algorithm {algo!r}; expected one of {sorted(ALGOS)}")
         models_dir = Path(models_dir)
-        loader = ALGOS[algo]
+        loader = _algo_class(algo)
         shared = models_dir / "shared.zip"
         if shared.is_file():
             model = loader.load(shared, device="cpu")

@@ -13,6 +13,7 @@ import csv
 import json
 import time
 import zipfile
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -55,7 +56,9 @@ def paper_figures(world: WorldConfig) -> dict[str, float]:
     return {}
 
 
-def check_policies(policies: list[str] | None, have_run: bool, default: list[str]) -> list[str]:
+def check_policies(
+    policies: Sequence[str] | None, have_run: bool, default: Sequence[str]
+) -> list[str]:
     """Validate policy names; ``learned`` needs a run folder."""
     names = list(default if policies is None else policies)
     if not have_run and policies is None:

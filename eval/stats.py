@@ -14,7 +14,6 @@ import math
 from typing import Any
 
 import numpy as np
-from scipy import stats as sps
 
 CONFIDENCE = 0.95
 
@@ -25,6 +24,8 @@ def mean_ci(values: np.ndarray, confidence: float = CONFIDENCE) -> dict[str, flo
     :returns: ``mean``, ``std``, ``ci_low``, ``ci_high``, ``n``; NaN where undefined (no
         values, or one value for the std and interval).
     """
+    from scipy import stats as sps
+
     v = np.asarray(values, dtype=np.float64)
     v = v[~np.isnan(v)]
     n = int(v.size)
@@ -41,6 +42,8 @@ def mean_ci(values: np.ndarray, confidence: float = CONFIDENCE) -> dict[str, flo
 
 def wilson_ci(successes: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float]:
     """Wilson score interval of a proportion (sensible at 0 % and 100 %)."""
+    from scipy import stats as sps
+
     if n == 0:
         return float("nan"), float("nan")
     z = float(sps.norm.ppf(0.5 + confidence / 2))
@@ -72,6 +75,8 @@ def paired_bootstrap(
 
 def wilcoxon_p(a: np.ndarray, b: np.ndarray) -> float:
     """Two-sided Wilcoxon signed-rank p-value of ``a - b``; 1.0 if all differences are 0."""
+    from scipy import stats as sps
+
     diff = np.asarray(a, dtype=np.float64) - np.asarray(b, dtype=np.float64)
     if not np.any(diff != 0):
         return 1.0

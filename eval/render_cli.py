@@ -1,0 +1,147 @@
+"""``dronesearch render``: a video of one evaluation episode of a policy, in the paper's legend.
+
+Episode ``K`` is the same episode ``dronesearch eval`` plays as episode ``K`` (same seed,
+same batch size), so a row of ``episodes.csv`` can be watched. Frames come from
+``envs.render`` (drones, camera sectors, targets blue until found then red), with the step,
+the targets found and the team return written under the area.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from agents.baselines import baseline_team
+from agents.team import TeamPolicy
+from dronesearch.config import ExperimentConfig, load_config
+from dronesearch.errors import UserError
+from envs.core import BatchedSearchWorld
+from envs.render import render_world, status_line, write_video
+from eval.cli import positive_int
+from eval.episodes import chunk_seed
+from eval.evaluate import POLICIES, check_policies, load_learned, load_run_config
+
+
+def build_parser(prog: str) -> argparse.ArgumentParser:
+    """The argument parser of ``dronesearch render``."""
+    p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0] if __doc__ else "")
+    p.add_argument("run_dir", nargs="?", type=Path, help="a run folder (for --policy learned)")
+    p.add_argument("--config", type=Path, help="a YAML config (baselines only)")
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a config value (with --config)",
+    )
+    p.add_argument(
+        "--policy",
+        default=None,
+        metavar="NAME",
+        help=f"one of {', '.join(POLICIES)} (default: learned with a run, sweep with --config)",
+    )
+    p.add_argument(
+        "--out", type=Path, required=True, help="video file: .gif, or .mp4 (imageio-ffmpeg)"
+    )
+    p.add_argument("--episode", type=int, default=0, help="evaluation episode index (default 0)")
+    p.add_argument("--seed", type=int, help="evaluation seed (default: the config's eval.seed)")
+    p.add_argument("--coverage", action="store_true", help="shade the cells the team has swept")
+    p.add_argument("--stochastic", action="store_true", help="learned policy samples its actions")
+    p.add_argument("--fps", type=float, default=10.0, help="frames per second (default 10)")
+    p.add_argument("--scale", type=float, help="pixels per metre (default: fit 480 px)")
+    p.add_argument("--max-steps", type=positive_int, help="stop the video after this many steps")
+    return p
+
+
+def main(argv: list[str], prog: str = "dronesearch render") -> int:
+    """Run ``dronesearch render``; returns the exit status."""
+    args = build_parser(prog).parse_args(argv)
+    if (args.run_dir is None) == (args.config is None):
+        raise UserError(
+            "give a run folder (dronesearch render RUN_DIR) or --config CONFIG, not both"
+        )
+    if args.out.suffix.lower() not in (".gif", ".mp4"):
+        raise UserError(f"--out must end in .gif or .mp4, got {str(args.out)!r}")
+    if args.fps <= 0 or (args.scale is not None and args.scale <= 0):
+        raise UserError("--fps and --scale must be positive")
+    if args.run_dir is not None:
+        cfg = load_run_config(args.run_dir)
+        name = args.policy or "learned"
+    else:
+        cfg = load_config(args.config, args.overrides)
+        name = args.policy or "sweep"
+    check_policies([name], args.run_dir is not None, [name])
+    team: TeamPolicy
+    if name == "learned":
+        team = load_learned(args.run_dir, cfg)
+    else:
+        try:
+            team = baseline_team(name, cfg.world, cfg.baselines, seed=cfg.seed)
+        except ValueError as exc:
+            raise UserError(str(exc)) from None
+    if args.episode < 0:
+        raise UserError(f"--episode must be >= 0, got {args.episode}")
+    seed = cfg.eval.seed if args.seed is None else args.seed
+    stats = render_episode(
+        cfg,
+        team,
+        args.out,
+        args.episode,
+        seed,
+        not args.stochastic,
+        args.coverage,
+        args.fps,
+        args.scale,
+        args.max_steps,
+    )
+    print(
+        f"{name}, episode {args.episode}: team return {stats['team_return']:.1f}, targets "
+        f"{stats['targets_found']}/{cfg.world.n_targets}, {stats['steps']} steps, "
+        f"{stats['crashes']} crashes -> {stats['path']} ({stats['frames']} frames)"
+    )
+    return 0
+
+
+def render_episode(
+    cfg: ExperimentConfig,
+    team: TeamPolicy,
+    out: Path,
+    episode: int,
+    seed: int,
+    deterministic: bool = True,
+    coverage: bool = False,
+    fps: float = 10.0,
+    scale: float | None = None,
+    max_steps: int | None = None,
+) -> dict[str, object]:
+    """Replay evaluation episode ``episode`` of ``team`` and write its video to ``out``."""
+    n_worlds = cfg.eval.n_worlds
+    chunk, index = divmod(episode, n_worlds)
+    s = chunk_seed(seed, chunk)
+    world = BatchedSearchWorld(cfg.world, n_worlds, seed=s, autoreset=False, track_coverage=True)
+    reseed = getattr(team, "reseed", None)
+    if callable(reseed):
+        reseed(s)
+    obs = world.reset(seed=s)
+    start = np.ones(n_worlds, dtype=bool)
+    frames = [render_world(world, index, scale, coverage, status_line(world, index))]
+    while not world.ended[index] and (max_steps is None or len(frames) <= max_steps):
+        actions = team.act(obs, start, deterministic=deterministic)
+        obs = world.step(actions).obs
+        start[:] = False
+        frames.append(render_world(world, index, scale, coverage, status_line(world, index)))
+    try:
+        path = write_video(frames, out, fps)
+    except ValueError as exc:
+        raise UserError(str(exc)) from None
+    return {
+        "team_return": float(world.team_return[index]),
+        "targets_found": int(world.found[index].sum()),
+        "steps": int(world.t[index]),
+        "crashes": int(world.crashes[index]),
+        "frames": len(frames),
+        "path": str(path),
+    }
