@@ -188,6 +188,9 @@ def main(argv: list[str] | None = None, prog: str = "dronesearch bench") -> int:
         help="comma-separated numbers of parallel worlds (default: %(default)s)",
     )
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--quick", action="store_true", help="one short timing per figure at B = 1, 4 (smoke test)"
+    )
     args = parser.parse_args(argv)
     try:
         worlds = tuple(int(b) for b in args.worlds.split(","))
@@ -196,6 +199,8 @@ def main(argv: list[str] | None = None, prog: str = "dronesearch bench") -> int:
     if args.seconds <= 0 or args.repeat < 1 or min(worlds) < 1:
         raise UserError("--seconds must be > 0, --repeat >= 1 and every --worlds entry >= 1")
     opts = BenchOptions(seconds=args.seconds, repeat=args.repeat, worlds=worlds, seed=args.seed)
+    if args.quick:
+        opts = BenchOptions(seconds=0.02, repeat=1, worlds=(1, 4), seed=args.seed)
     rows = load_suite(args.suite)(opts)
     info = machine()
     if args.json:

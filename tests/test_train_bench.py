@@ -48,11 +48,12 @@ def test_default_worlds_are_the_issue_s(monkeypatch: pytest.MonkeyPatch) -> None
 
 def test_cli_json() -> None:
     proc = subprocess.run(
-        [sys.executable, "-m", "dronesearch", "bench", "--suite", "train", "--json",
-         "--seconds", "0.01", "--repeat", "1", "--worlds", "1"],
+        [sys.executable, "-m", "dronesearch", "bench", "--suite", "train", "--json", "--quick"],
         capture_output=True, text=True, cwd=ROOT, timeout=120,
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
     assert out["suite"] == "train"
-    assert {r["learner"] for r in out["results"]} == {"independent", "sb3_reference"}
+    assert [(r["learner"], r["worlds"]) for r in out["results"]] == [
+        ("independent", 1), ("sb3_reference", 1), ("independent", 4), ("sb3_reference", 4),
+    ]  # fmt: skip

@@ -16,7 +16,7 @@ the projected wall time of the paper's whole training budget (500 episodes x 900
 450k world-steps) and ``vs_reference`` its agent-transitions/s over the reference's at the
 same B. Each figure is the best of ``--repeat`` timings of at least ``--seconds`` (x4: one
 update is a noisy unit) after a warm-up; other processes on the machine lower it.
-``--seconds 0.1 --repeat 1 --worlds 1,4`` makes a quick check.
+``--quick`` (one short timing at B = 1, 4) is a smoke test of the suite.
 """
 
 from __future__ import annotations
