@@ -117,7 +117,7 @@ def test_learned_team_acts_like_its_models(tmp_path):
     save_models(cfg, tmp_path / "shared", shared=True)
     shared = LearnedTeam.load(tmp_path / "shared", cfg.n_drones)
     assert shared.policies[0] is shared.policies[1]
-    with pytest.raises(FileNotFoundError, match="drone_2.zip"):
+    with pytest.raises(FileNotFoundError, match=r"drone_2\.zip"):
         LearnedTeam.load(tmp_path / "models", 3)
 
 
