@@ -126,16 +126,21 @@ def plot_training(
     fig = Figure(figsize=(7.0, 4.2))
     ax = fig.subplots()
     smoothed = [smooth(c, window) for c in curves]
-    for s, label in zip(smoothed, labels, strict=True):
+    single = len(curves) == 1
+    for raw, s, label in zip(curves, smoothed, labels, strict=True):
+        ep = np.arange(1, s.size + 1)
+        if single and window > 1:
+            ax.plot(ep, raw, color="tab:blue", linewidth=0.6, alpha=0.25, label="per episode")
         ax.plot(
-            np.arange(1, s.size + 1),
+            ep,
             s,
-            linewidth=0.8,
-            alpha=0.35,
+            color="tab:blue" if single else None,
+            linewidth=2 if single else 0.8,
+            alpha=1.0 if single else 0.4,
             label=label if len(curves) <= 6 else None,
         )
     n = min(s.size for s in smoothed)
-    if n and len(curves) > 1:
+    if n and not single:
         stack = np.stack([s[:n] for s in smoothed])
         mean, std = stack.mean(axis=0), stack.std(axis=0)
         ep = np.arange(1, n + 1)
