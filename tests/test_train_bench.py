@@ -36,14 +36,14 @@ def test_rows_are_consistent() -> None:
 def test_default_worlds_are_the_issue_s(monkeypatch: pytest.MonkeyPatch) -> None:
     seen: list[int] = []
 
-    def fake_reference(world: object, learner: object, b: int, opts: BenchOptions) -> float:
+    def fake_timer(world: object, learner: object, b: int, seed: int) -> bench.Timer:
         seen.append(b)
-        return 1.0
+        return lambda seconds: (1.0, 1.0)
 
-    monkeypatch.setattr(bench, "time_reference", fake_reference)
-    monkeypatch.setattr(bench, "time_independent", lambda w, lrn, b, o: 1.0)
+    monkeypatch.setattr(bench, "reference_timer", fake_timer)
+    monkeypatch.setattr(bench, "independent_timer", fake_timer)
     bench.run(BenchOptions(worlds=DEFAULT_WORLDS))
-    assert seen == [1, 16, 64]
+    assert seen == [1, 1, 16, 16, 64, 64]
 
 
 def test_cli_json() -> None:

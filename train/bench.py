@@ -15,7 +15,8 @@ and agent-transitions/s (3 per world-step). For ``independent`` rows, ``paper_bu
 the projected wall time of the paper's whole training budget (500 episodes x 900 steps =
 450k world-steps) and ``vs_reference`` its agent-transitions/s over the reference's at the
 same B. Each figure is the best of ``--repeat`` timings of at least ``--seconds`` (x4: one
-update is a noisy unit) after a warm-up; other processes on the machine lower it.
+update is a coarse unit) after a warm-up, the two learners taking turns; other processes on
+the machine lower the figures.
 ``--quick`` (one short timing at B = 1, 4) is a smoke test of the suite.
 """
 
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from typing import Any
 
 import torch
@@ -51,19 +53,17 @@ def bench_learner() -> LearnerConfig:
     )
 
 
-def _best(run_for: Any, opts: BenchOptions) -> float:
-    """Best rate of ``opts.repeat`` calls of ``run_for(seconds) -> (units, elapsed)``."""
-    seconds = opts.seconds * SECONDS_FACTOR
-    return max(units / elapsed for units, elapsed in (run_for(seconds) for _ in range(opts.repeat)))
+Timer = Callable[[float], tuple[float, float]]
+"""``timer(seconds) -> (world_steps, elapsed)``: trains for at least ``seconds``."""
 
 
-def time_independent(
-    world: WorldConfig, learner: LearnerConfig, n_worlds: int, opts: BenchOptions
-) -> float:
-    """World-steps/s of the coordinator's train_iteration (rollout + every model's update)."""
+def independent_timer(
+    world: WorldConfig, learner: LearnerConfig, n_worlds: int, seed: int
+) -> Timer:
+    """Times the coordinator's ``train_iteration`` (rollout + every model's update)."""
     from agents.coordinator import Coordinator
 
-    coord = Coordinator(world, learner, n_worlds=n_worlds, seed=opts.seed)
+    coord = Coordinator(world, learner, n_worlds=n_worlds, seed=seed)
     coord.train_iteration()  # warm-up: first-call allocations
 
     def run_for(seconds: float) -> tuple[float, float]:
@@ -72,23 +72,21 @@ def time_independent(
             coord.train_iteration()
         return coord.world_steps - start_steps, time.perf_counter() - t0
 
-    return _best(run_for, opts)
+    return run_for
 
 
-def time_reference(
-    world: WorldConfig, learner: LearnerConfig, n_worlds: int, opts: BenchOptions
-) -> float:
-    """World-steps/s of one stock SB3 ``A2C.learn()`` over 3 x B single-drone slots."""
+def reference_timer(world: WorldConfig, learner: LearnerConfig, n_worlds: int, seed: int) -> Timer:
+    """Times one stock SB3 ``A2C.learn()`` over 3 x B single-drone slots of the same world."""
     from stable_baselines3 import A2C
 
     from agents.factory import policy_kwargs
     from envs.core import BatchedSearchWorld
     from envs.vec_env import LockstepWorld, TeamVecEnv
 
-    joint = LockstepWorld(BatchedSearchWorld(world, n_worlds, seed=opts.seed))
+    joint = LockstepWorld(BatchedSearchWorld(world, n_worlds, seed=seed))
     env = TeamVecEnv(joint.views)
     model = A2C(
-        "MlpPolicy", env, policy_kwargs=policy_kwargs(learner), seed=opts.seed, device="cpu",
+        "MlpPolicy", env, policy_kwargs=policy_kwargs(learner), seed=seed, device="cpu",
         verbose=0, **learner.sb3_kwargs(),
     )  # fmt: skip
     rollout = learner.n_steps * env.num_envs  # agent-transitions per update
@@ -100,10 +98,23 @@ def time_reference(
         updates = max(1, math.ceil(seconds / max(per_update, 1e-6)))
         t = time.perf_counter()
         model.learn(total_timesteps=updates * rollout, reset_num_timesteps=False)
-        elapsed = time.perf_counter() - t
-        return updates * rollout / world.n_drones, elapsed
+        return updates * rollout / world.n_drones, time.perf_counter() - t
 
-    return _best(run_for, opts)
+    return run_for
+
+
+def best_rates(timers: list[Timer], opts: BenchOptions) -> list[float]:
+    """Best world-steps/s of each timer over ``opts.repeat`` rounds.
+
+    The timers take turns in every round, so a change of machine load hits them alike.
+    """
+    seconds = opts.seconds * SECONDS_FACTOR
+    best = [0.0] * len(timers)
+    for _ in range(opts.repeat):
+        for k, timer in enumerate(timers):
+            steps, elapsed = timer(seconds)
+            best[k] = max(best[k], steps / elapsed)
+    return best
 
 
 def run(opts: BenchOptions) -> list[dict[str, Any]]:
@@ -114,8 +125,11 @@ def run(opts: BenchOptions) -> list[dict[str, Any]]:
     n = world.n_drones
     rows: list[dict[str, Any]] = []
     for b in worlds:
-        ref = time_reference(world, learner, b, opts)
-        ind = time_independent(world, learner, b, opts)
+        timers = [
+            independent_timer(world, learner, b, opts.seed),
+            reference_timer(world, learner, b, opts.seed),
+        ]
+        ind, ref = best_rates(timers, opts)
         rows.append(
             {
                 "bench": "train", "learner": "independent", "drones": n, "worlds": b,
