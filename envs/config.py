@@ -113,8 +113,9 @@ class WorldConfig(_Strict):
         side = min(self.area_width_m, self.area_height_m)
         if side <= 2 * self.start_margin_m:
             raise ValueError(
-                f"the area ({self.area_width_m} x {self.area_height_m} m) must be larger than "
-                f"twice start_margin_m ({self.start_margin_m} m) on each side"
+                f"start_margin_m = {self.start_margin_m} does not fit the "
+                f"{self.area_width_m} x {self.area_height_m} m area: it must be below half "
+                f"the shorter side ({side / 2} m)"
             )
         return self
 

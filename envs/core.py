@@ -267,11 +267,17 @@ class BatchedSearchWorld:
             bad = ~np.isin(a, np.arange(N_ACTIONS))  # NaN, fractions and out-of-range values
             if not bad.any():
                 return a.astype(np.int64)
-        else:  # strings, booleans, objects: every entry has the wrong type
+        elif a.dtype.kind == "O":  # e.g. a list mixing ints and None
+            ok = [isinstance(v, int | np.integer) and not isinstance(v, bool) for v in a.flat]
+            bad = ~np.reshape(ok, a.shape)
+            if not bad.any():
+                return self.validate_actions(a.astype(np.int64))
+        else:  # strings, booleans: every entry has the wrong type
             bad = np.ones(a.shape, dtype=bool)
         wi, di = (int(i) for i in np.argwhere(bad)[0])
+        value = a[wi, di, ...].item()  # a plain Python value, for a readable repr
         raise ValueError(
-            f"action of drone_{di} in world {wi} is {a[wi, di]!r} (dtype {a.dtype}); allowed: "
+            f"action of drone_{di} in world {wi} is {value!r} (dtype {a.dtype}); allowed: "
             f"integers 0..{N_ACTIONS - 1} ({', '.join(ACTION_NAMES)})"
         )
 

@@ -1,0 +1,94 @@
+"""The observation layout: its documentation, its bounds and its values."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import envs.observation as observation
+from envs.config import WorldConfig
+from envs.core import BatchedSearchWorld
+from envs.observation import build_observations, feature_index, observation_layout
+
+
+def doc_table() -> list[tuple[int, str, float, float]]:
+    """Rows (index, name, min, max) of the reST table in the module docstring."""
+    lines = observation.__doc__.splitlines()
+    rules = [i for i, line in enumerate(lines) if line.startswith("=====")]
+    assert len(rules) == 3, "the docstring should hold one simple reST table"
+    rows = []
+    for line in lines[rules[1] + 1 : rules[2]]:
+        index, name, low, high, *_ = line.split()
+        rows.append((int(index), name, float(low), float(high)))
+    return rows
+
+
+def test_docstring_table_agrees_with_the_layout():
+    layout = observation_layout(WorldConfig())
+    assert doc_table() == [(s.index, s.name, s.low, s.high) for s in layout]
+
+
+def test_docstring_names_the_time_and_coverage_features():
+    cfg = WorldConfig(observation={"features": ["paper", "time", "coverage"]})
+    layout = observation_layout(cfg)
+    rows, cols = cfg.grid_shape
+    names = [s.name for s in layout]
+    assert names[12] == "battery_left" and "``battery_left`` in [0, 1]" in observation.__doc__
+    assert names[13:] == [f"coverage_r{r}_c{c}" for r in range(rows) for c in range(cols)]
+    assert "``coverage_r{row}_c{col}``" in observation.__doc__
+    assert len(layout) == 12 + 1 + 12 * 9
+
+
+def test_groups_follow_the_config_order():
+    cfg = WorldConfig(observation={"features": ["time", "paper"]})
+    assert feature_index(cfg, "battery_left") == 0 and feature_index(cfg, "x") == 1
+    with pytest.raises(KeyError, match="coverage_r0_c0"):
+        feature_index(cfg, "coverage_r0_c0")
+
+
+def test_values_at_the_corner_start():
+    cfg = WorldConfig(observation={"features": ["paper", "time", "coverage"]})
+    w = BatchedSearchWorld(cfg, 2, seed=0)
+    obs = w.reset(seed=0)
+    assert obs.shape == (2, 3, w.obs_dim) and obs.dtype == np.float32
+    o = obs[0, 0]
+    i = {s.name: s.index for s in observation_layout(cfg)}
+    diag = np.arctan2(45.0, 60.0)
+    assert o[i["x"]] == pytest.approx(3 / 60) and o[i["y"]] == pytest.approx(3 / 45)
+    assert o[i["yaw_cos"]] == pytest.approx(np.cos(diag)) and o[i["speed"]] == 0.0
+    assert o[i["wall_west"]] == pytest.approx(0.3) and o[i["wall_south"]] == pytest.approx(0.3)
+    assert o[i["wall_east"]] == 1.0 and o[i["wall_north"]] == 1.0  # capped at 10 m
+    assert o[i["found_fraction"]] == 0.0 and o[i["battery_left"]] == 1.0
+    assert o[i["coverage_r1_c1"]] == 1.0  # centre (7.5, 7.5): ahead, within range
+    assert o[i["coverage_r0_c0"]] == 0.0  # centre (2.5, 2.5): behind the camera
+    assert o[i["coverage_r8_c11"]] == 0.0
+
+
+def test_found_fraction_and_battery_after_steps():
+    cfg = WorldConfig(max_steps=10, observation={"features": ["paper", "time"]})
+    w = BatchedSearchWorld(cfg, 1, seed=0, autoreset=False)
+    w.found[0, :2] = True
+    r = w.step(np.full((1, 3), 4))
+    assert r.obs[0, :, 11] == pytest.approx([2 / 3] * 3)
+    assert r.obs[0, :, 12] == pytest.approx([0.9] * 3)
+
+
+def test_observations_of_a_subset_of_worlds_match_the_full_build():
+    cfg = WorldConfig(observation={"features": ["paper", "time", "coverage"]})
+    w = BatchedSearchWorld(cfg, 5, seed=1)
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        w.step(rng.integers(0, 6, size=(5, 3)))
+    full = build_observations(w)
+    idx = np.array([3, 1])
+    assert np.array_equal(build_observations(w, idx), full[idx])
+
+
+def test_bounds_are_float32_and_hold_for_a_crashed_drone():
+    w = BatchedSearchWorld(WorldConfig(n_drones=1), 1, seed=0, autoreset=False)
+    w.pos[:] = [[[0.4, 20.0]]]
+    r = w.step(np.array([[3]]))  # west, out of the area
+    assert r.crashed[0, 0]
+    assert w.obs_low.dtype == np.float32 and w.obs_high.dtype == np.float32
+    assert np.all(r.obs >= w.obs_low) and np.all(r.obs <= w.obs_high)
+    assert r.obs[0, 0, 0] == 0.0 and r.obs[0, 0, 7] == 0.0  # shown on the wall it crossed
