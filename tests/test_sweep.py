@@ -48,10 +48,11 @@ def fake_trial(task: TrialTask) -> dict:
     return {
         "final_train_return": final,
         "train_episodes": 10,
-        "eval": {
-            "learned": {"team_return_mean": learned, "success_rate": 0.5},
-            "random": {"team_return_mean": -100.0, "success_rate": 0.0},
+        "eval": {  # the layout of eval.stats.summarize
+            "learned": {"team_return": {"mean": learned, "std": 1.0}, "success_rate": 0.5},
+            "random": {"team_return": {"mean": -100.0, "std": 2.0}, "success_rate": 0.0},
         },
+        "paper": {"learned": 1388.36},
     }
 
 
@@ -203,7 +204,8 @@ def test_summary_aggregates_over_seeds_and_plots(tmp_path):
         "n_drones=3__seed=0",
         "n_drones=3__seed=1",
     ]
-    assert summary["trials"][2]["eval.learned.team_return_mean"] == 30.0
+    assert summary["trials"][2]["eval.learned.team_return.mean"] == 30.0
+    assert summary["trials"][2]["paper.learned"] == 1388.36
     for group in summary["groups"]:
         n = group["params"]["world.n_drones"]
         cfg = {"world": {"n_drones": n}}
@@ -211,7 +213,7 @@ def test_summary_aggregates_over_seeds_and_plots(tmp_path):
         assert group["n"] == 2
         assert group["final_train_return"]["mean"] == pytest.approx(np.mean(finals))
         assert group["final_train_return"]["std"] == pytest.approx(np.std(finals, ddof=1))
-        assert group["eval.learned.team_return_mean"]["mean"] == pytest.approx(np.mean(learned))
+        assert group["eval.learned.team_return.mean"]["mean"] == pytest.approx(np.mean(learned))
     assert (sweep_dir / "sweep.yaml").read_text() == path.read_text()
     for png in ("returns.png", "learning_curves.png"):
         assert (sweep_dir / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -283,3 +285,37 @@ def test_backend_flags_are_checked():
         make_backend("local", address="auto")
     with pytest.raises(UserError, match="--workers must be at least 1"):
         make_backend("local", workers=0)
+
+
+SWEEPS = Path(__file__).resolve().parent.parent / "configs" / "sweeps"
+
+
+@pytest.mark.parametrize("path", sorted(SWEEPS.glob("*.yaml")), ids=lambda p: p.stem)
+def test_shipped_sweep_files_validate_and_state_their_runtime(path, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # bases resolve relative to the sweep file, not the cwd
+    sweep = load_sweep(path)
+    assert sweep.spec.name == path.stem
+    assert "Expected runtime on 2 cores" in path.read_text()
+    assert len(sweep.trials) == len(sweep.spec.seeds) * int(
+        np.prod([len(v) for v in sweep.spec.grid.values()])
+    )
+
+
+def test_paper_figure_sweeps_match_the_paper_set_up():
+    def worlds(name: str) -> list[tuple[int, int]]:
+        trials = load_sweep(SWEEPS / f"{name}.yaml").trials
+        return sorted({(t.config.world.n_drones, t.config.world.n_targets) for t in trials})
+
+    fig5 = load_sweep(SWEEPS / "fig5_training.yaml")
+    assert fig5.spec.seeds == [0, 1, 2, 3, 4] and worlds("fig5_training") == [(3, 3)]
+    assert fig5.spec.eval.episodes == 500
+    assert set(fig5.spec.eval.policies or []) >= {"learned", "random", "wall_avoiding"}
+    assert worlds("fig7_team_size") == [(n, 3) for n in range(2, 7)]
+    assert worlds("fig8_targets") == [(3, t) for t in range(2, 7)]
+    bases = {t.config.train.n_worlds for t in load_sweep(SWEEPS / "paper_vs_fast.yaml").trials}
+    assert bases == {1, 64}
+    feats = {
+        tuple(t.config.world.observation.features)
+        for t in load_sweep(SWEEPS / "features.yaml").trials
+    }
+    assert feats == {("paper",), ("paper", "time"), ("paper", "time", "coverage")}

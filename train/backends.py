@@ -19,6 +19,7 @@ from __future__ import annotations
 import logging
 import multiprocessing
 import os
+import sys
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from typing import Any, Protocol, TypeVar
@@ -52,11 +53,15 @@ def thread_env(threads: int) -> dict[str, str]:
 
 
 def limit_threads(threads: int) -> None:
-    """Cap this process's native and torch threads (call before heavy imports if possible)."""
-    os.environ.update(thread_env(threads))
-    import torch  # lazy import: imported here so the driver never pays for it
+    """Cap this process's native thread pools; torch reads these variables when imported.
 
-    torch.set_num_threads(threads)
+    The trainer also calls ``torch.set_num_threads(train.torch_threads)``; if torch is
+    already imported here, it is capped now too.
+    """
+    os.environ.update(thread_env(threads))
+    torch = sys.modules.get("torch")
+    if torch is not None:
+        torch.set_num_threads(threads)
 
 
 def default_workers() -> int:

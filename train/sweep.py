@@ -225,7 +225,7 @@ def train_and_evaluate(task: TrialTask) -> dict[str, Any]:
     if task.eval.get("enabled", True):
         from eval.evaluate import evaluate_run
 
-        metrics["eval"] = evaluate_run(
+        summary = evaluate_run(
             run_dir,
             policies=task.eval.get("policies"),
             episodes=task.eval.get("episodes"),
@@ -233,7 +233,24 @@ def train_and_evaluate(task: TrialTask) -> dict[str, Any]:
             deterministic=task.eval.get("deterministic"),
             write=True,
         )
+        metrics.update(eval_metrics(summary))
     return _plain(metrics)
+
+
+def eval_metrics(summary: dict[str, Any]) -> dict[str, Any]:
+    """The parts of ``evaluate_run``'s summary a trial result keeps.
+
+    ``eval``: policy -> its summary (team_return mean/std/CI, success_rate, ...), flattened
+    into ``eval.<policy>.<metric>`` columns; ``paper``: the paper's reported mean for this
+    set-up, per policy; ``eval_info``: episodes, seed, paired comparisons (not tabulated).
+    The per-episode arrays stay in the run's ``eval/episodes.csv``.
+    """
+    info_keys = ("episodes", "seed", "deterministic", "n_worlds", "comparisons", "wall_time_s")
+    return {
+        "eval": summary.get("policies", {}),
+        "paper": summary.get("paper", {}),
+        "eval_info": {k: summary[k] for k in info_keys if k in summary},
+    }
 
 
 def run_status(run_dir: Path) -> str | None:

@@ -7,7 +7,8 @@ holds the same rows plus ``groups``: mean, std (sample, ddof=1) and count over t
 each grid point, for every numeric column, over the trials with status ok.
 
 ``returns.png``: per grid point, mean +/- std over seeds of the learned team's evaluation
-return, the baselines' and the final training return. ``learning_curves.png``: per grid
+return, the baselines' and the final training return; crosses mark the paper's figures
+where the set-up is the paper's. ``learning_curves.png``: per grid
 point, the team return per training episode (moving average), mean +/- std over seeds.
 """
 
@@ -32,8 +33,8 @@ FIXED_COLUMNS = (
     "train_episodes",
     "final_train_return",
 )
-RETURN_METRICS = ("team_return_mean", "mean_team_return", "team_return.mean", "team_return")
-"""Names the evaluation summary may give a policy's mean team return, in order of preference."""
+RETURN_METRIC = "team_return.mean"
+"""Where ``eval.stats.summarize`` puts a policy's mean team return."""
 CURVE_WINDOW = 20
 """Episodes in the moving average of the learning curves."""
 
@@ -69,8 +70,8 @@ def summary_row(result: dict[str, Any], keys: list[str]) -> dict[str, Any]:
     params = result.get("params") or {}
     row: dict[str, Any] = {k: result.get(k) for k in FIXED_COLUMNS}
     row.update({k: params.get(k) for k in keys})
-    for name, value in _flatten(result.get("eval") or {}, "eval").items():
-        row[name] = value
+    row.update(_flatten(result.get("eval") or {}, "eval"))
+    row.update(_flatten(result.get("paper") or {}, "paper"))
     row["error"] = result.get("error")
     return row
 
@@ -99,11 +100,8 @@ def group_rows(rows: list[dict[str, Any]], keys: list[str]) -> list[dict[str, An
 
 def return_metric(flat: dict[str, Any], policy: str) -> str | None:
     """The column holding ``policy``'s mean evaluation team return, if any."""
-    for metric in RETURN_METRICS:
-        name = f"eval.{policy}.{metric}"
-        if name in flat:
-            return name
-    return None
+    name = f"eval.{policy}.{RETURN_METRIC}"
+    return name if name in flat else None
 
 
 def plot_returns(groups: list[dict[str, Any]], keys: list[str], path: Path, title: str) -> None:
@@ -135,8 +133,13 @@ def plot_returns(groups: list[dict[str, Any]], keys: list[str], path: Path, titl
         mean = np.array([s["mean"] if s else np.nan for s in stats])
         std = np.array([s["std"] if s else np.nan for s in stats])
         offset = (i - (len(series) - 1) / 2) * width
-        ax.errorbar(xs + offset, mean, yerr=std, marker="o", capsize=3, label=label,
-                    linestyle="-" if numeric else "none")  # fmt: skip
+        bars = ax.errorbar(xs + offset, mean, yerr=std, marker="o", capsize=3, label=label,
+                           linestyle="-" if numeric else "none")  # fmt: skip
+        policy = label.split(" ")[0]
+        paper = np.array([(g.get(f"paper.{policy}") or {}).get("mean", np.nan) for g in groups])
+        if label.endswith("(eval)") and np.isfinite(paper).any():
+            ax.plot(xs + offset, paper, marker="x", markersize=9, linestyle="none",
+                    color=bars[0].get_color(), label=f"{policy}: paper")  # fmt: skip
     if numeric:
         ax.set_xlabel(keys[0])
         ax.set_xticks(xs)
@@ -220,7 +223,7 @@ def _flatten(data: Any, prefix: str) -> dict[str, Any]:
 def _columns(rows: list[dict[str, Any]], keys: list[str]) -> list[str]:
     columns = ["trial_id", *keys, *FIXED_COLUMNS[1:]]
     for row in rows:
-        columns += [k for k in row if k.startswith("eval.") and k not in columns]
+        columns += [k for k in row if k.startswith(("eval.", "paper.")) and k not in columns]
     return [*columns, "error"]
 
 
