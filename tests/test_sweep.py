@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import shutil
 import sys
 import textwrap
@@ -54,6 +55,13 @@ def fake_trial(task: TrialTask) -> dict:
         },
         "paper": {"learned": 1388.36},
     }
+
+
+def dying_trial(task: TrialTask) -> dict:
+    """Kills its worker process outright for 3 drones (as the OOM killer would)."""
+    if task.config["world"]["n_drones"] == 3:
+        os._exit(1)
+    return fake_trial(task)
 
 
 def write_sweep(tmp_path: Path, body: str, name: str = "sweep.yaml") -> Path:
@@ -191,6 +199,18 @@ def test_local_pool_failing_trial_is_recorded_and_others_finish(tmp_path):
     assert ok["status"] == "ok" and ok["learner.learning_rate"] == "0.001"
     assert float(ok["final_train_return"]) == fake_metrics({"world": {"n_drones": 2}}, 1)[0]
     assert float(ok["wall_time_s"]) >= 0.0
+
+
+def test_dead_worker_is_recorded_and_retried_on_rerun(tmp_path):
+    path = write_sweep(tmp_path, TINY.replace("[0, 1]", "[0]"))
+    out = tmp_path / "out"
+    quiet = {"log": lambda _: None}
+    first = run_sweep(load_sweep(path), out, LocalBackend(workers=1), dying_trial, **quiet)
+    assert "n_drones=3__seed=0" in first.failed  # (others queued behind it may fail too)
+    assert "terminated abruptly" in first.results["n_drones=3__seed=0"]["error"]
+    assert (out / "tiny" / "summary.csv").is_file()
+    again = run_sweep(load_sweep(path), out, LocalBackend(workers=1), fake_trial, **quiet)
+    assert again.failed == [] and "n_drones=3__seed=0" in again.ran
 
 
 def test_summary_aggregates_over_seeds_and_plots(tmp_path):

@@ -141,7 +141,7 @@ def run_sweep(
     try:
         for task, outcome in backend.run(fn, pending):
             if isinstance(outcome, BaseException):  # the worker process itself died
-                outcome = record_failure(task, outcome, wall_time_s=float("nan"))
+                outcome = record_failure(task, outcome, wall_time_s=None)
             results[task.trial_id] = outcome
             ran.append(task.trial_id)
             log(f"[{len(ran)}/{len(pending)}] {_one_line(outcome)}")
@@ -189,7 +189,9 @@ def execute_trial(task: TrialTask, trial_fn: TrialFn) -> dict[str, Any]:
     return result
 
 
-def record_failure(task: TrialTask, exc: BaseException, wall_time_s: float) -> dict[str, Any]:
+def record_failure(
+    task: TrialTask, exc: BaseException, wall_time_s: float | None
+) -> dict[str, Any]:
     """Write ``error.txt`` (message and traceback) and a failed ``result.json``."""
     task.trial_dir.mkdir(parents=True, exist_ok=True)
     message = f"{type(exc).__name__}: {exc}"
@@ -301,11 +303,11 @@ def read_json(path: Path) -> dict[str, Any] | None:
 def write_json(path: Path, data: Any) -> None:
     """Write JSON atomically (a killed worker never leaves half a result file)."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(_plain(data), indent=2, allow_nan=True) + "\n")
+    tmp.write_text(json.dumps(_plain(data), indent=2) + "\n")
     os.replace(tmp, path)
 
 
-def _base_result(task: TrialTask, status: str, wall_time_s: float) -> dict[str, Any]:
+def _base_result(task: TrialTask, status: str, wall_time_s: float | None) -> dict[str, Any]:
     return {
         "trial_id": task.trial_id,
         "params": task.params,
@@ -336,9 +338,9 @@ def _diff_keys(a: Any, b: Any, prefix: str = "") -> list[str]:
 
 
 def _one_line(result: dict[str, Any]) -> str:
-    text = (
-        f"{result.get('trial_id')}: {result.get('status')} in {result.get('wall_time_s', 0):.1f} s"
-    )
+    wall = result.get("wall_time_s")
+    took = f" in {wall:.1f} s" if isinstance(wall, int | float) else ""
+    text = f"{result.get('trial_id')}: {result.get('status')}{took}"
     if result.get("status") != "ok":
         return f"{text} ({result.get('error')})"
     if result.get("final_train_return") is not None:
