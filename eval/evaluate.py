@@ -9,11 +9,12 @@ Fig. 6-style bar chart ``returns.png`` and the coverage heatmaps ``coverage.png`
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import time
 import zipfile
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -114,6 +115,27 @@ def load_learned(run_dir: Path, cfg: ExperimentConfig) -> LearnedTeam:
     return team
 
 
+@contextlib.contextmanager
+def single_torch_thread(active: bool = True) -> Iterator[None]:
+    """Run torch on one thread inside the block (restored after).
+
+    The policies are small MLPs on batches of a few hundred observations: torch's
+    intra-op threads only add synchronisation, and on a busy machine they made a step
+    30 times slower (12 ms instead of 0.4 ms per batched step of three drones).
+    """
+    if not active:
+        yield
+        return
+    import torch
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)
+
+
 def evaluate_config(
     cfg: ExperimentConfig,
     policies: list[str] | None = None,
@@ -150,14 +172,15 @@ def evaluate_config(
                 raise UserError(f"baseline {name!r}: {exc}") from None
     per_episode: dict[str, dict[str, np.ndarray]] = {}
     timing: dict[str, float] = {}
-    for name, team in teams.items():
-        start = time.perf_counter()
-        if progress:
-            print(f"  playing {episodes} episodes of {name} ...", flush=True)
-        per_episode[name] = play_episodes(
-            cfg.world, team, episodes, n_worlds, seed, deterministic=deterministic
-        )
-        timing[name] = time.perf_counter() - start
+    with single_torch_thread("learned" in teams):
+        for name, team in teams.items():
+            start = time.perf_counter()
+            if progress:
+                print(f"  playing {episodes} episodes of {name} ...", flush=True)
+            per_episode[name] = play_episodes(
+                cfg.world, team, episodes, n_worlds, seed, deterministic=deterministic
+            )
+            timing[name] = time.perf_counter() - start
     summary = summarize_all(cfg, per_episode, seed, deterministic, n_worlds, timing)
     if run_dir is not None:
         summary["run_dir"] = str(run_dir)

@@ -21,7 +21,13 @@ from envs.core import BatchedSearchWorld
 from envs.render import render_world, status_line, write_video
 from eval.cli import positive_int
 from eval.episodes import chunk_seed
-from eval.evaluate import POLICIES, check_policies, load_learned, load_run_config
+from eval.evaluate import (
+    POLICIES,
+    check_policies,
+    load_learned,
+    load_run_config,
+    single_torch_thread,
+)
 
 
 def build_parser(prog: str) -> argparse.ArgumentParser:
@@ -85,18 +91,19 @@ def main(argv: list[str], prog: str = "dronesearch render") -> int:
     if args.episode < 0:
         raise UserError(f"--episode must be >= 0, got {args.episode}")
     seed = cfg.eval.seed if args.seed is None else args.seed
-    stats = render_episode(
-        cfg,
-        team,
-        args.out,
-        args.episode,
-        seed,
-        not args.stochastic,
-        args.coverage,
-        args.fps,
-        args.scale,
-        args.max_steps,
-    )
+    with single_torch_thread(name == "learned"):
+        stats = render_episode(
+            cfg,
+            team,
+            args.out,
+            args.episode,
+            seed,
+            not args.stochastic,
+            args.coverage,
+            args.fps,
+            args.scale,
+            args.max_steps,
+        )
     print(
         f"{name}, episode {args.episode}: team return {stats['team_return']:.1f}, targets "
         f"{stats['targets_found']}/{cfg.world.n_targets}, {stats['steps']} steps, "
