@@ -159,7 +159,9 @@ def evaluate_config(
         raise UserError(f"--episodes must be at least 1, got {episodes}")
     seed = cfg.eval.seed if seed is None else seed
     deterministic = cfg.eval.deterministic if deterministic is None else deterministic
-    n_worlds = min(cfg.eval.n_worlds if n_worlds is None else n_worlds, episodes)
+    # Not clipped to ``episodes``: with one batch size, episode k is the same episode in any
+    # evaluation (and in ``dronesearch render --episode k``) whatever the number of episodes.
+    n_worlds = cfg.eval.n_worlds if n_worlds is None else n_worlds
     teams: dict[str, TeamPolicy] = {}
     for name in names:
         if name == "learned":

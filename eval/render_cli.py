@@ -58,6 +58,11 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     p.add_argument("--stochastic", action="store_true", help="learned policy samples its actions")
     p.add_argument("--fps", type=float, default=10.0, help="frames per second (default 10)")
     p.add_argument("--scale", type=float, help="pixels per metre (default: fit 480 px)")
+    p.add_argument(
+        "--n-worlds",
+        type=positive_int,
+        help="batch size the evaluation used (default eval.n_worlds; episode k depends on it)",
+    )
     p.add_argument("--max-steps", type=positive_int, help="stop the video after this many steps")
     return p
 
@@ -103,6 +108,7 @@ def main(argv: list[str], prog: str = "dronesearch render") -> int:
             args.fps,
             args.scale,
             args.max_steps,
+            args.n_worlds,
         )
     print(
         f"{name}, episode {args.episode}: team return {stats['team_return']:.1f}, targets "
@@ -123,9 +129,10 @@ def render_episode(
     fps: float = 10.0,
     scale: float | None = None,
     max_steps: int | None = None,
+    n_worlds: int | None = None,
 ) -> dict[str, object]:
     """Replay evaluation episode ``episode`` of ``team`` and write its video to ``out``."""
-    n_worlds = cfg.eval.n_worlds
+    n_worlds = n_worlds or cfg.eval.n_worlds
     chunk, index = divmod(episode, n_worlds)
     s = chunk_seed(seed, chunk)
     world = BatchedSearchWorld(cfg.world, n_worlds, seed=s, autoreset=False, track_coverage=True)
