@@ -64,32 +64,9 @@ def count(mask: np.ndarray) -> np.ndarray:
     return mask @ np.ones(mask.shape[-1])
 
 
-@dataclass(frozen=True)
-class _Constants:
-    """Config numbers as float32 scalars, computed once (the step mixes them with float32)."""
-
-    direction_std: np.float32
-    speed: np.float32
-    speed_std: np.float32
-    yaw_std: np.float32
-    dt: np.float32
-    width: np.float32
-    height: np.float32
-    p_miss: np.float32
-
-    @classmethod
-    def of(cls, cfg: WorldConfig) -> _Constants:
-        f, noise = FLOAT, cfg.noise
-        return cls(
-            direction_std=f(noise.direction_std_rad),
-            speed=f(cfg.speed_mps),
-            speed_std=f(noise.speed_std_mps),
-            yaw_std=f(noise.yaw_std_rad),
-            dt=f(cfg.dt_s),
-            width=f(cfg.area_width_m),
-            height=f(cfg.area_height_m),
-            p_miss=f(cfg.camera.p_miss),
-        )
+def any_true(mask: np.ndarray) -> bool:
+    """``mask.any()``, but about 3x faster on small arrays (``count_nonzero`` is lean)."""
+    return bool(np.count_nonzero(mask))
 
 
 @dataclass(slots=True)
@@ -163,7 +140,8 @@ class BatchedSearchWorld:
         noise = cfg.noise
         stds = [noise.direction_std_rad, noise.speed_std_mps, noise.yaw_std_rad]
         self._noise_std = np.array(stds, dtype=FLOAT)[:, None, None]
-        self._k = _Constants.of(cfg)
+        self._speed, self._dt = FLOAT(cfg.speed_mps), FLOAT(cfg.dt_s)
+        self._p_miss = FLOAT(cfg.camera.p_miss)
         self._area = np.array([cfg.area_width_m, cfg.area_height_m], dtype=FLOAT)
         self._camera = Sector(cfg)
         self._ones_n = np.ones(cfg.n_drones)
@@ -259,7 +237,9 @@ class BatchedSearchWorld:
                 f"got {a.shape}"
             )
         # One reduction checks both ends: viewed as unsigned, negative integers are huge.
-        if a.dtype.kind in "iu" and a.view(f"u{a.itemsize}").max() < N_ACTIONS:
+        if a.dtype == np.int64 and a.view(np.uint64).max() < N_ACTIONS:
+            return a
+        if a.dtype.kind in "iu" and a.min() >= 0 and a.max() < N_ACTIONS:
             return a
         if a.dtype.kind in "iu":
             bad = (a < 0) | (a >= N_ACTIONS)
@@ -284,45 +264,24 @@ class BatchedSearchWorld:
     def step(self, actions: np.ndarray) -> StepResult:
         """Apply one joint action (B, N) to every world and return the outcome."""
         a = self.validate_actions(actions)
-        cfg, k = self.cfg, self._k
         live = ~self.ended
         acted = self.operative & live[:, None]
-
-        # Dynamics: a fixed-size draw every step, whatever the actions: noise on direction,
-        # speed and yaw, scaled by their stds.
-        noise = self.rng.standard_normal((3, *a.shape), dtype=FLOAT)
-        noise *= self._noise_std
-        move = acted & self._is_move[a]
-        self.heading = np.where(move, self._direction[a] + noise[0], self.heading)
-        self.speed = np.where(move, np.maximum(noise[1] + k.speed, 0), FLOAT(0))
-        # A turn action rotates the camera while the drone hovers; the yaw is perturbed on
-        # every step of an operative drone, then wrapped to (-pi, pi] by arctan2.
-        yaw = self.yaw + np.where(acted, self._turn[a] + noise[2], FLOAT(0))
-        np.cos(yaw, out=self.yaw_cs[0])
-        np.sin(yaw, out=self.yaw_cs[1])
-        self.yaw = np.arctan2(self.yaw_cs[1], self.yaw_cs[0])
-        np.cos(self.heading, out=self.heading_cs[0])
-        np.sin(self.heading, out=self.heading_cs[1])
-        # float32 cos(pi/2) is -4e-8, not 0: snap such components so that noise-free moves
-        # are exact and a drone flying along a wall does not drift out of the area.
-        np.copyto(self.heading_cs, FLOAT(0), where=np.abs(self.heading_cs) < _SNAP)
-        self.pos += (self.speed * k.dt)[..., None] * self.heading_cs.transpose(1, 2, 0)
-
-        outside = (self.pos < 0) | (self.pos > self._area)
-        crashed = acted & (outside[..., 0] | outside[..., 1])
-        any_crash = bool(crashed.any())
-        looking = acted & ~crashed if any_crash else acted
-        if any_crash:
+        crashed = self._fly(a, acted)
+        any_crash = crashed is not None
+        looking = acted
+        if crashed is None:
+            crashed = np.zeros(acted.shape, dtype=bool)
+        else:
             self.operative &= ~crashed
             self.speed[crashed] = 0.0
-
+            looking = acted & ~crashed
         newly = self._detect(looking)
         if self.coverage is not None:
             self._sweep_coverage(looking)
 
         # Rewards: each drone gets the shared reward plus its individual reward while it is
         # operative; a drone's episode ends at its crash, it earns nothing afterwards.
-        r = cfg.reward
+        r = self.cfg.reward
         individual = np.where(acted, -r.step_cost, 0.0)
         if any_crash:
             individual -= r.crash_penalty * crashed
@@ -337,27 +296,20 @@ class BatchedSearchWorld:
         self.drone_returns += rewards
         self.t += live
 
-        # Found targets and crashes are the only ways to terminate.
+        # Finding targets and crashing are the only ways to terminate.
         terminated = np.zeros(self.n_worlds, dtype=bool)
         if newly is not None:
             terminated |= count(self.found) == self.n_targets
         if any_crash:
             terminated |= count(self.operative) == 0
         terminated &= live
-        truncated = live & ~terminated & (self.t >= cfg.max_steps)
+        truncated = live & ~terminated & (self.t >= self.cfg.max_steps)
         final_obs = self._observe(self)
         result = StepResult(
-            obs=final_obs,
-            final_obs=final_obs,
-            rewards=rewards,
-            shared=shared,
-            acted=acted,
-            crashed=crashed,
-            terminated=terminated,
-            truncated=truncated,
+            final_obs, final_obs, rewards, shared, acted, crashed, terminated, truncated
         )
         done = terminated | truncated
-        if done.any():
+        if any_true(done):
             idx = np.flatnonzero(done)
             result.episodes = self._episode_stats(idx)
             if self.autoreset:
@@ -367,6 +319,36 @@ class BatchedSearchWorld:
             else:
                 self.ended[idx] = True
         return result
+
+    def _fly(self, a: np.ndarray, acted: np.ndarray) -> np.ndarray | None:
+        """Move and turn the drones that act.
+
+        Returns (B, N) the drones that left the area on this step, or None if none did.
+        """
+        # A fixed-size draw every step, whatever the actions: noise on direction, speed and
+        # yaw, scaled by their stds.
+        noise = self.rng.standard_normal((3, *a.shape), dtype=FLOAT)
+        noise *= self._noise_std
+        move = acted & self._is_move[a]
+        self.heading = np.where(move, self._direction[a] + noise[0], self.heading)
+        self.speed = np.where(move, np.maximum(noise[1] + self._speed, 0), FLOAT(0))
+        # A turn action rotates the camera while the drone hovers; the yaw is perturbed on
+        # every step of an operative drone, then wrapped to (-pi, pi] by arctan2.
+        yaw = self.yaw + np.where(acted, self._turn[a] + noise[2], FLOAT(0))
+        np.cos(yaw, out=self.yaw_cs[0])
+        np.sin(yaw, out=self.yaw_cs[1])
+        self.yaw = np.arctan2(self.yaw_cs[1], self.yaw_cs[0])
+        np.cos(self.heading, out=self.heading_cs[0])
+        np.sin(self.heading, out=self.heading_cs[1])
+        # float32 cos(pi/2) is -4e-8, not 0: snap such components so that noise-free moves
+        # are exact and a drone flying along a wall does not drift out of the area.
+        np.copyto(self.heading_cs, FLOAT(0), where=np.abs(self.heading_cs) < _SNAP)
+        self.pos += (self.speed * self._dt)[..., None] * self.heading_cs.transpose(1, 2, 0)
+        outside = (self.pos < 0) | (self.pos > self._area)
+        if not any_true(outside):
+            return None
+        crashed: np.ndarray = acted & (outside[..., 0] | outside[..., 1])
+        return crashed if any_true(crashed) else None
 
     def _detect(self, looking: np.ndarray) -> np.ndarray | None:
         """Mark targets in an operative drone's camera sector as found.
@@ -381,14 +363,14 @@ class BatchedSearchWorld:
         dy = np.subtract(self.targets[None, :, :, 1], y, order="C")
         yaw_cos, yaw_sin = self.yaw_cs[0].T[..., None], self.yaw_cs[1].T[..., None]
         in_view = self._camera.contains(dx, dy, yaw_cos, yaw_sin)
-        hit = self.rng.random(in_view.shape, dtype=FLOAT) >= self._k.p_miss  # drawn every step
-        if not in_view.any():
+        hit = self.rng.random(in_view.shape, dtype=FLOAT) >= self._p_miss  # drawn every step
+        if not any_true(in_view):
             return None
         in_view &= hit
         in_view &= looking.T[..., None]
         seen = in_view & ~self.found
         newly = np.logical_or.reduce(seen, axis=0)
-        if not newly.any():
+        if not any_true(newly):
             return None
         self._estimate(newly, seen, dx, dy)
         self.found |= newly

@@ -126,6 +126,8 @@ class ObservationBuilder:
         """Observations of all worlds, or of the worlds in the index array ``worlds``."""
         sel = slice(None) if worlds is None else worlds
         pos = world.pos[sel]
+        if self.cfg.observation.features == ["paper"]:  # the common case, one copy fewer
+            return np.ascontiguousarray(self._paper(world, sel, pos))
         out = np.empty((*pos.shape[:2], self.dim), dtype=np.float32)
         i = 0
         for group in self.cfg.observation.features:

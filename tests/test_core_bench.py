@@ -1,0 +1,51 @@
+"""``dronesearch bench``: the world suite runs, prints a table or JSON, and rejects bad flags."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from dronesearch import bench
+from dronesearch.errors import UserError
+
+QUICK = ["--seconds", "0.01", "--repeat", "1", "--worlds", "1,3"]
+
+
+def test_world_suite_json(capsys):
+    assert bench.main(["--json", *QUICK]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["suite"] == "world" and out["machine"]["cpus"] >= 1
+    core = [r for r in out["results"] if r["bench"] == "core"]
+    assert [(r["features"], r["worlds"]) for r in core] == [
+        ("paper", 1),
+        ("paper", 3),
+        ("paper,time,coverage", 1),
+        ("paper,time,coverage", 3),
+    ]
+    assert all(r["drone_steps_per_s"] > 0 for r in core)
+    assert all(
+        r["drone_steps_per_s"] == pytest.approx(3 * r["world_steps_per_s"], rel=1e-3) for r in core
+    )
+    pz = out["results"][-1]
+    assert pz["bench"] == "pettingzoo" and (
+        pz.get("env_steps_per_s", 0) > 0 or "skipped" in pz["note"]
+    )
+
+
+def test_world_suite_table(capsys):
+    assert bench.main(QUICK) == 0
+    text = capsys.readouterr().out
+    assert text.splitlines()[0].split()[:4] == ["bench", "features", "worlds", "drone_steps_per_s"]
+    assert "load average" in text
+
+
+def test_suites_are_lazy_module_paths():
+    assert bench.SUITES["world"] == "dronesearch.bench:run_world"
+    assert bench.SUITES["train"] == "train.bench:run"
+
+
+@pytest.mark.parametrize("bad", [["--worlds", "1,x"], ["--worlds", "0"], ["--seconds", "0"]])
+def test_bad_flags_are_user_errors(bad):
+    with pytest.raises(UserError):
+        bench.main(bad)
