@@ -93,7 +93,7 @@ class LocalBackend:
     def __init__(self, workers: int | None = None, threads: int = 1) -> None:
         if workers is not None and workers < 1:
             raise UserError(f"--workers must be at least 1, got {workers}")
-        self.workers = workers or default_workers()
+        self.workers = workers or max(1, default_workers() // threads)
         self.threads = threads
 
     def run(

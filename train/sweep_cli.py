@@ -35,13 +35,18 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     )
     parser.add_argument("sweep", type=Path, help="sweep file (YAML)")
     parser.add_argument(
-        "--backend", choices=BACKENDS, default="local", help="where trials run (default: local)"
+        "--backend",
+        choices=BACKENDS,
+        default="local",
+        help="where trials run: local process pool (default), ray, or serial (in this process, "
+        "for debugging)",
     )
     parser.add_argument(
         "--workers",
         type=int,
         default=None,
-        help="parallel trials on this machine (default: the number of cores)",
+        help="parallel trials on this machine, or the CPUs of a local Ray instance "
+        "(default: the number of cores / --cpus-per-trial)",
     )
     parser.add_argument(
         "--address",
@@ -52,7 +57,8 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
         "--cpus-per-trial",
         type=float,
         default=1.0,
-        help="CPUs (and torch threads) each trial gets (default: 1)",
+        help="CPUs each trial reserves, and its cap on BLAS/OpenMP threads (default: 1; "
+        "torch's own threads come from the config's train.torch_threads)",
     )
     parser.add_argument(
         "--out",
