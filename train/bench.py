@@ -49,7 +49,7 @@ def bench_world() -> WorldConfig:
 def bench_learner() -> LearnerConfig:
     """A ``fast.yaml``-style learner: n_steps 32, 200-100 ReLU nets, scaled rewards."""
     return LearnerConfig(
-        learning_rate=7e-4, n_steps=32, ent_coef=0.01, reward_scale=0.01, vf_coef=0.5
+        learning_rate=7e-4, n_steps=32, ent_coef=0.01, reward_scale=0.01, vf_coef=1.0
     )
 
 
