@@ -9,6 +9,7 @@ import pytest
 import torch as th
 from stable_baselines3 import A2C
 
+from agents.baselines import RandomPolicy
 from agents.config import LearnerConfig
 from agents.coordinator import Coordinator, NonFiniteError, ReturnNormalizer
 from agents.factory import make_model
@@ -205,6 +206,20 @@ def test_resume_is_exact(kw):
     other = Coordinator(WORLD, lc, n_worlds=2, seed=11)
     with pytest.raises(ValueError, match="n_worlds"):
         other.load_state_dict(state)
+
+
+def test_resume_is_exact_with_a_random_teammate():
+    world, lc = WORLD, learner()
+    make = lambda: Coordinator(  # noqa: E731
+        world, lc, n_worlds=4, seed=14, teammates={2: RandomPolicy(world, seed=3, drone=2)}
+    )
+    full = make()
+    run(full, 2)
+    state = pickle.loads(pickle.dumps(full.state_dict()))
+    tail_full = run(full, 3)
+    resumed = make()
+    resumed.load_state_dict(state)  # the teammate's generator state comes back too
+    assert same_episodes(tail_full, run(resumed, 3))
 
 
 def test_ppo_trains():
