@@ -53,6 +53,11 @@ class LoopState:
     """The budget was reached (a finished run cannot be resumed)."""
 
 
+BAR_FORMAT = (
+    "{desc}: {percentage:3.0f}%|{bar}| {n_fmt}/{total_fmt} {unit} [{elapsed}<{remaining}{postfix}]"
+)
+"""tqdm's layout without its own rate (the postfix gives world-steps/s whatever the unit)."""
+
 _clock = time.perf_counter
 """The trainer's clock (tests substitute a fake one to test time budgets exactly)."""
 
@@ -290,6 +295,7 @@ class _Trainer:
         return tqdm(
             total=total, initial=min(n, total), unit=unit, disable=not self.progress,
             dynamic_ncols=True, file=sys.stderr, desc=self.cfg.name, leave=True,
+            bar_format=BAR_FORMAT,
         )  # fmt: skip
 
     def _update_bar(self, bar: tqdm, res: Any, rate: float) -> None:
