@@ -295,7 +295,7 @@ class Coordinator:
         for lrn in self._learners:
             policy = lrn.model.policy
             with th.no_grad():
-                obs = obs_as_tensor(lrn.model._last_obs, policy.device)  # type: ignore[arg-type]
+                obs = obs_as_tensor(lrn.model._last_obs, lrn.model.device)  # type: ignore[arg-type]
                 actions, values, log_probs = policy(obs)
             a = actions.cpu().numpy()
             mask = lrn.env.active  # operative at the start of the step: the transition counts
@@ -346,7 +346,7 @@ class Coordinator:
         if truncated:  # time limit: bootstrap from the final observation (SB3 issue #633)
             term = np.stack([infos[i]["terminal_observation"] for i in truncated])
             with th.no_grad():
-                v = model.policy.predict_values(obs_as_tensor(term, model.policy.device))
+                v = model.policy.predict_values(obs_as_tensor(term, model.device))
             r[truncated] += model.gamma * v.cpu().numpy().reshape(-1)
         buf = model.rollout_buffer
         assert isinstance(buf, MaskedRolloutBuffer)
@@ -376,7 +376,7 @@ class Coordinator:
             model = lrn.model
             with th.no_grad():
                 last_values = model.policy.predict_values(
-                    obs_as_tensor(model._last_obs, model.policy.device)  # type: ignore[arg-type]
+                    obs_as_tensor(model._last_obs, model.device)  # type: ignore[arg-type]
                 )
             model.rollout_buffer.compute_returns_and_advantage(
                 last_values=last_values,
