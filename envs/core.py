@@ -42,7 +42,7 @@ ACTION_NAMES = ("north", "east", "south", "west", "yaw_left", "yaw_right")
 MOVE_DIRECTIONS = np.array([np.pi / 2, 0.0, -np.pi / 2, np.pi])
 FLOAT = np.float32
 """dtype of the kinematic state, the targets and the estimates."""
-_SNAP = FLOAT(1e-7)
+_SNAP, _ZERO = FLOAT(1e-7), FLOAT(0)  # numpy scalars: cheaper than Python ones in ufuncs
 
 EPISODE_KEYS = (
     "team_return",
@@ -142,6 +142,10 @@ class BatchedSearchWorld:
         self._noise_std = np.array(stds, dtype=FLOAT)[:, None, None]
         self._speed, self._dt = FLOAT(cfg.speed_mps), FLOAT(cfg.dt_s)
         self._p_miss = FLOAT(cfg.camera.p_miss)
+        # np.where is twice as fast with array branches as with scalar ones on small arrays.
+        self._zeros = np.zeros((n_worlds, cfg.n_drones), dtype=FLOAT)
+        self._zeros64 = np.zeros((n_worlds, cfg.n_drones))
+        self._step_costs = np.full((n_worlds, cfg.n_drones), -cfg.reward.step_cost)
         self._area = np.array([cfg.area_width_m, cfg.area_height_m], dtype=FLOAT)
         self._camera = Sector(cfg)
         self._ones_n = np.ones(cfg.n_drones)
@@ -282,7 +286,7 @@ class BatchedSearchWorld:
         # Rewards: each drone gets the shared reward plus its individual reward while it is
         # operative; a drone's episode ends at its crash, it earns nothing afterwards.
         r = self.cfg.reward
-        individual = np.where(acted, -r.step_cost, 0.0)
+        individual = np.where(acted, self._step_costs, self._zeros64)
         if any_crash:
             individual -= r.crash_penalty * crashed
             self.crashes += count(crashed).astype(np.int64)
@@ -331,10 +335,10 @@ class BatchedSearchWorld:
         noise *= self._noise_std
         move = acted & self._is_move[a]
         self.heading = np.where(move, self._direction[a] + noise[0], self.heading)
-        self.speed = np.where(move, np.maximum(noise[1] + self._speed, 0), FLOAT(0))
+        self.speed = np.where(move, np.maximum(noise[1] + self._speed, _ZERO), self._zeros)
         # A turn action rotates the camera while the drone hovers; the yaw is perturbed on
         # every step of an operative drone, then wrapped to (-pi, pi] by arctan2.
-        yaw = self.yaw + np.where(acted, self._turn[a] + noise[2], FLOAT(0))
+        yaw = self.yaw + np.where(acted, self._turn[a] + noise[2], self._zeros)
         np.cos(yaw, out=self.yaw_cs[0])
         np.sin(yaw, out=self.yaw_cs[1])
         self.yaw = np.arctan2(self.yaw_cs[1], self.yaw_cs[0])
@@ -342,9 +346,9 @@ class BatchedSearchWorld:
         np.sin(self.heading, out=self.heading_cs[1])
         # float32 cos(pi/2) is -4e-8, not 0: snap such components so that noise-free moves
         # are exact and a drone flying along a wall does not drift out of the area.
-        np.copyto(self.heading_cs, FLOAT(0), where=np.abs(self.heading_cs) < _SNAP)
+        np.copyto(self.heading_cs, _ZERO, where=np.abs(self.heading_cs) < _SNAP)
         self.pos += (self.speed * self._dt)[..., None] * self.heading_cs.transpose(1, 2, 0)
-        outside = (self.pos < 0) | (self.pos > self._area)
+        outside = (self.pos < _ZERO) | (self.pos > self._area)
         if not any_true(outside):
             return None
         crashed: np.ndarray = acted & (outside[..., 0] | outside[..., 1])

@@ -121,12 +121,14 @@ class ObservationBuilder:
         self.inv_cap = np.float32(1.0 / cfg.observation.wall_distance_cap_m)
         self.inv_speed = np.float32(1.0 / cfg.speed_mps)
         self.per_target = np.full(cfg.n_targets, 1.0 / cfg.n_targets)
+        self.zero, self.two = np.float32(0), np.float32(2)  # numpy scalars are cheaper in ufuncs
+        self.paper_only = cfg.observation.features == ["paper"]
 
     def __call__(self, world: BatchedSearchWorld, worlds: np.ndarray | None = None) -> np.ndarray:
         """Observations of all worlds, or of the worlds in the index array ``worlds``."""
         sel = slice(None) if worlds is None else worlds
         pos = world.pos[sel]
-        if self.cfg.observation.features == ["paper"]:  # the common case, one copy fewer
+        if self.paper_only:  # the common case, one copy fewer
             return np.ascontiguousarray(self._paper(world, sel, pos))
         out = np.empty((*pos.shape[:2], self.dim), dtype=np.float32)
         i = 0
@@ -150,11 +152,11 @@ class ObservationBuilder:
         """The ``paper`` features as a (M, N, 12) view of feature-major planes (12, M, N)."""
         planes = np.empty((len(PAPER_FEATURES), *pos.shape[:2]), dtype=np.float32)
         xy = planes[0:2]  # first in metres, clipped to the area (a crashed drone is shown on
-        np.maximum(pos.transpose(2, 0, 1), 0.0, out=xy)  # the wall it crossed), then scaled
+        np.maximum(pos.transpose(2, 0, 1), self.zero, out=xy)  # the wall it crossed), then scaled
         np.minimum(xy, self.size, out=xy)
         planes[2:4] = world.heading_cs[:, sel]
         np.multiply(world.speed[sel], self.inv_speed, out=planes[4])
-        np.minimum(planes[4], 2.0, out=planes[4])
+        np.minimum(planes[4], self.two, out=planes[4])
         planes[5:7] = world.yaw_cs[:, sel]
         walls = planes[7:11]  # west, east, south, north
         walls[0::2] = xy
