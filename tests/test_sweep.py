@@ -300,6 +300,16 @@ def test_ray_missing_says_how_to_install(tmp_path, capsys, monkeypatch):
     assert "pip install 'dronesearch[ray]'" in err and "pip install .[ray]" in err
 
 
+def test_unreachable_ray_address_fails_fast(tmp_path, capsys):
+    pytest.importorskip("ray")
+    path = write_sweep(tmp_path, TINY)
+    out = tmp_path / "out"
+    args = ["sweep", str(path), "--backend", "ray", "--address", "127.0.0.1:1", "--out", str(out)]
+    assert cli.main(args) == 2
+    assert "cannot reach the Ray cluster at 127.0.0.1:1" in capsys.readouterr().err
+    assert not out.exists()
+
+
 def test_backend_flags_are_checked():
     with pytest.raises(UserError, match="--address is for --backend ray"):
         make_backend("local", address="auto")

@@ -19,6 +19,7 @@ from __future__ import annotations
 import logging
 import multiprocessing
 import os
+import socket
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -136,6 +137,8 @@ class RayBackend:
             raise UserError(RAY_INSTALL_HINT) from None
         if cpus_per_trial <= 0:
             raise UserError(f"--cpus-per-trial must be positive, got {cpus_per_trial}")
+        if address is not None:
+            check_reachable(address)
         self.address = address
         self.cpus_per_trial = cpus_per_trial
         self.workers = workers
@@ -153,15 +156,10 @@ class RayBackend:
         if started:
             # A local instance gets --workers CPUs (default: all cores); a cluster has its own.
             num_cpus = None if self.address else (self.workers or default_workers())
-            ray.init(
-                address=self.address,
-                num_cpus=num_cpus,
-                include_dashboard=False,
-                log_to_driver=False,
-                logging_level=logging.WARNING,
-                configure_logging=True,
-                runtime_env={"env_vars": thread_env(threads)},
-            )
+            try:
+                self._init(ray, num_cpus, threads)
+            except ConnectionError as exc:
+                raise UserError(f"cannot connect to Ray at {self.address}: {exc}") from None
         refs: dict[Any, T] = {}
         try:
             remote: Any = ray.remote(num_cpus=self.cpus_per_trial, max_retries=0)(_ray_call)
@@ -179,6 +177,35 @@ class RayBackend:
                 ray.cancel(ref, force=True)
             if started:
                 ray.shutdown()
+
+    def _init(self, ray: Any, num_cpus: int | None, threads: int) -> None:
+        ray.init(
+            address=self.address,
+            num_cpus=num_cpus,
+            include_dashboard=False,
+            log_to_driver=False,
+            logging_level=logging.WARNING,
+            configure_logging=True,
+            runtime_env={"env_vars": thread_env(threads)},
+        )
+
+
+def check_reachable(address: str, timeout_s: float = 5.0) -> None:
+    """Fail fast on a ``host:port`` (or ``ray://host:port``) nobody listens on.
+
+    Ray itself retries an unreachable address for minutes; ``auto`` is left to Ray, which
+    says at once when no local cluster runs.
+    """
+    host, sep, port = address.removeprefix("ray://").rpartition(":")
+    if address == "auto" or not sep or not port.isdigit():
+        return
+    try:
+        socket.create_connection((host, int(port)), timeout=timeout_s).close()
+    except OSError as exc:
+        raise UserError(
+            f"cannot reach the Ray cluster at {address} ({exc}); start one with "
+            "`ray start --head`, or leave out --address to start a local Ray instance"
+        ) from None
 
 
 def _ray_call(fn: Callable[[T], dict[str, Any]], task: T, threads: int) -> dict[str, Any]:
