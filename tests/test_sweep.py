@@ -44,7 +44,7 @@ def fake_trial(task: TrialTask) -> dict:
     final, learned = fake_metrics(task.config, task.seed)
     run = task.trial_dir / "run"
     run.mkdir(exist_ok=True)
-    rows = [{"episode": i, "team_return": final * i / 9} for i in range(10)]
+    rows = [{"episode": i, "team_return": final * i / 9, "wall_time_s": 0.1 * i} for i in range(10)]
     (run / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
     return {
         "final_train_return": final,

@@ -8,8 +8,8 @@ each grid point, for every numeric column, over the trials with status ok.
 
 ``returns.png``: per grid point, mean +/- std over seeds of the learned team's evaluation
 return, the baselines' and the final training return; crosses mark the paper's figures
-where the set-up is the paper's. ``learning_curves.png``: per grid
-point, the team return per training episode (moving average), mean +/- std over seeds.
+where the set-up is the paper's. ``learning_curves.png``: per grid point, the team return
+per training episode and over training wall time (moving average), mean +/- std over seeds.
 """
 
 from __future__ import annotations
@@ -156,35 +156,56 @@ def plot_returns(groups: list[dict[str, Any]], keys: list[str], path: Path, titl
 def plot_learning_curves(
     sweep: Sweep, sweep_dir: Path, results: dict[str, dict[str, Any]], path: Path
 ) -> None:
-    """Team return per training episode, moving average, mean +/- std over seeds per point."""
+    """Team return per training episode and over wall time, mean +/- std over seeds.
+
+    One curve per grid point (moving average). The wall-time panel compares settings that
+    finish episodes at very different rates, e.g. one world against 64.
+    """
     from matplotlib.figure import Figure
 
-    curves: dict[str, list[np.ndarray]] = {}
+    runs: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
     for trial_id, result in results.items():
         if result.get("status") != "ok":
             continue
         rows = read_metrics(sweep_dir / TRIALS_DIR / trial_id / RUN_DIR)
-        returns = np.array([r["team_return"] for r in rows if "team_return" in r], dtype=float)
-        if len(returns):
+        rows = [r for r in rows if "team_return" in r and "wall_time_s" in r]
+        if rows:
             label = _point_label(result.get("params") or {}) or sweep.spec.name
-            curves.setdefault(label, []).append(_moving_average(returns, CURVE_WINDOW))
-    if not curves:
+            returns = np.array([r["team_return"] for r in rows], dtype=float)
+            times = np.array([r["wall_time_s"] for r in rows], dtype=float)
+            runs.setdefault(label, []).append((returns, times))
+    if not runs:
         return
-    fig = Figure(figsize=(7.5, 4.2), tight_layout=True)
-    ax = fig.subplots()
-    for label, runs in curves.items():
-        length = min(len(r) for r in runs)  # episodes reached by every seed
-        stack = np.stack([r[:length] for r in runs])
-        mean, std = stack.mean(axis=0), stack.std(axis=0)
+    shortest = min(len(r) for seeds in runs.values() for r, _ in seeds)
+    window = max(CURVE_WINDOW, shortest // 50)
+    fig = Figure(figsize=(12.0, 4.2), tight_layout=True)
+    by_episode, by_time = fig.subplots(1, 2, sharey=True)
+    for label, seeds in runs.items():
+        smooth = [(_moving_average(r, window), t) for r, t in seeds]
+        length = min(len(y) for y, _ in smooth)  # episodes reached by every seed
         episodes = np.arange(1, length + 1)
-        (line,) = ax.plot(episodes, mean, label=f"{label} ({len(runs)} seeds)")
-        ax.fill_between(episodes, mean - std, mean + std, color=line.get_color(), alpha=0.2)
-    ax.set_xlabel("training episode")
-    ax.set_ylabel(f"team return ({CURVE_WINDOW}-episode moving average)")
-    ax.set_title(f"{sweep.spec.name}: learning curves, mean +/- std over seeds")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+        stack = np.stack([y[:length] for y, _ in smooth])
+        name = f"{label} ({len(seeds)} seeds)"
+        color = _band(by_episode, episodes, stack, name)
+        end = min(t[-1] for _, t in smooth)  # wall time reached by every seed
+        grid = np.linspace(min(t[0] for _, t in smooth), end, 200)
+        _band(by_time, grid, np.stack([np.interp(grid, t, y) for y, t in smooth]), name, color)
+    by_episode.set_xlabel("training episode (any world's, in the order they end)")
+    by_episode.set_ylabel(f"team return ({window}-episode moving average)")
+    by_time.set_xlabel("training wall time (s)")
+    for ax in (by_episode, by_time):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"{sweep.spec.name}: learning curves, mean +/- std over seeds")
     fig.savefig(path, dpi=110)
+
+
+def _band(ax: Any, x: np.ndarray, stack: np.ndarray, label: str, color: Any = None) -> Any:
+    """Plot the mean of ``stack`` (seeds x points) with a +/- std band; returns the colour."""
+    mean, std = stack.mean(axis=0), stack.std(axis=0)
+    (line,) = ax.plot(x, mean, label=label, color=color)
+    ax.fill_between(x, mean - std, mean + std, color=line.get_color(), alpha=0.2)
+    return line.get_color()
 
 
 def _moving_average(x: np.ndarray, window: int) -> np.ndarray:
