@@ -44,10 +44,11 @@ FEATURE_SETS = (("paper",), ("paper", "time", "coverage"))
 class BenchOptions:
     """What every suite gets from the command line."""
 
-    seconds: float = 0.5
+    seconds: float = 0.25
     """Minimum duration of one timing, seconds."""
-    repeat: int = 3
-    """Timings per figure; the best is reported."""
+    repeat: int = 5
+    """Timings per figure; the best is reported (short timings, many of them: the best one
+    is the least disturbed by other processes)."""
     worlds: tuple[int, ...] = DEFAULT_WORLDS
     """Numbers of parallel worlds B to measure."""
     seed: int = 0

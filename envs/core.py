@@ -132,15 +132,18 @@ class BatchedSearchWorld:
         self.obs_dim = int(self.obs_low.shape[0])
         self.track_coverage = track_coverage or "coverage" in cfg.observation.features
         self._stencil = CoverageStencil(cfg) if self.track_coverage else None
-        # Per-action tables, indexed by the action: is it a move; its direction and turn.
+        # Per-action table: the commanded direction of motion (rad), speed (m/s) and camera
+        # turn (rad) of each action, before noise; indexed [quantity, action].
         yaw_step = np.deg2rad(cfg.yaw_step_deg)
         self._is_move = np.arange(N_ACTIONS) < 4
-        self._direction = np.append(MOVE_DIRECTIONS, [0.0, 0.0]).astype(FLOAT)
-        self._turn = np.array([0, 0, 0, 0, yaw_step, -yaw_step], dtype=FLOAT)
+        self._commands = np.zeros((3, N_ACTIONS), dtype=FLOAT)
+        self._commands[0, :4] = MOVE_DIRECTIONS
+        self._commands[1, :4] = cfg.speed_mps
+        self._commands[2, 4:] = [yaw_step, -yaw_step]
         noise = cfg.noise
         stds = [noise.direction_std_rad, noise.speed_std_mps, noise.yaw_std_rad]
         self._noise_std = np.array(stds, dtype=FLOAT)[:, None, None]
-        self._speed, self._dt = FLOAT(cfg.speed_mps), FLOAT(cfg.dt_s)
+        self._dt = FLOAT(cfg.dt_s)
         self._p_miss = FLOAT(cfg.camera.p_miss)
         # np.where is twice as fast with array branches as with scalar ones on small arrays.
         self._zeros = np.zeros((n_worlds, cfg.n_drones), dtype=FLOAT)
@@ -330,15 +333,16 @@ class BatchedSearchWorld:
         Returns (B, N) the drones that left the area on this step, or None if none did.
         """
         # A fixed-size draw every step, whatever the actions: noise on direction, speed and
-        # yaw, scaled by their stds.
+        # yaw, scaled by their stds and added to the commands of the actions.
         noise = self.rng.standard_normal((3, *a.shape), dtype=FLOAT)
         noise *= self._noise_std
+        command = noise + np.take(self._commands, a, axis=1)  # perturbed direction, speed, turn
         move = acted & self._is_move[a]
-        self.heading = np.where(move, self._direction[a] + noise[0], self.heading)
-        self.speed = np.where(move, np.maximum(noise[1] + self._speed, _ZERO), self._zeros)
+        self.heading = np.where(move, command[0], self.heading)
+        self.speed = np.where(move, np.maximum(command[1], _ZERO), self._zeros)
         # A turn action rotates the camera while the drone hovers; the yaw is perturbed on
         # every step of an operative drone, then wrapped to (-pi, pi] by arctan2.
-        yaw = self.yaw + np.where(acted, self._turn[a] + noise[2], self._zeros)
+        yaw = self.yaw + np.where(acted, command[2], self._zeros)
         np.cos(yaw, out=self.yaw_cs[0])
         np.sin(yaw, out=self.yaw_cs[1])
         self.yaw = np.arctan2(self.yaw_cs[1], self.yaw_cs[0])
