@@ -46,7 +46,6 @@ from __future__ import annotations
 import contextlib
 import copy
 import io
-import random
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -56,18 +55,27 @@ import numpy as np
 import torch as th
 from stable_baselines3.common.logger import KVWriter, Logger, TensorBoardOutputFormat
 from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
-from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.utils import obs_as_tensor
 
 from agents.config import LearnerConfig
 from agents.factory import make_model
+from agents.lockstep import (
+    MixedTeam,
+    PrefixedWriter,
+    ReturnNormalizer,
+    check_step,
+    episode_dicts,
+    global_rng_state,
+    no_distribution_validation,
+    set_global_rng_state,
+)
 from agents.masked import MaskedRolloutBuffer, NonFiniteError
 from agents.team import DronePolicy, LearnedTeam, TeamPolicy
 from envs.config import WorldConfig
-from envs.core import EPISODE_KEYS, BatchedSearchWorld, StepResult
+from envs.core import BatchedSearchWorld
 from envs.vec_env import DroneVecEnv, LockstepWorld, TeamVecEnv
 
-__all__ = ["Coordinator", "IterationResult", "NonFiniteError"]
+__all__ = ["Coordinator", "IterationResult", "NonFiniteError", "ReturnNormalizer"]
 
 STATE_VERSION = 1
 
@@ -92,57 +100,6 @@ class IterationResult:
     losses: dict[str, float] = field(default_factory=dict)
 
 
-class ReturnNormalizer:
-    """Training reward / running std of the discounted return, per SB3's ``VecNormalize``.
-
-    Only slots whose drone acted enter the statistics.
-    """
-
-    def __init__(self, n_slots: int, gamma: float, clip: float = 10.0, epsilon: float = 1e-8):
-        self.rms = RunningMeanStd(shape=())
-        self.returns = np.zeros(n_slots)
-        self.gamma, self.clip, self.epsilon = gamma, clip, epsilon
-
-    def __call__(self, rewards: np.ndarray, dones: np.ndarray, mask: np.ndarray) -> np.ndarray:
-        """Normalised rewards (float32); updates the statistics from unmasked slots."""
-        self.returns = self.returns * self.gamma + rewards
-        if mask.any():
-            self.rms.update(self.returns[mask])
-        out = np.clip(rewards / np.sqrt(self.rms.var + self.epsilon), -self.clip, self.clip)
-        self.returns[dones] = 0.0
-        return out.astype(np.float32)
-
-    def state_dict(self) -> dict[str, Any]:
-        """Statistics and running returns."""
-        r = self.rms
-        return {"mean": r.mean, "var": r.var, "count": r.count, "returns": self.returns.copy()}
-
-    def load_state_dict(self, state: dict[str, Any]) -> None:
-        """Restore ``state_dict``."""
-        self.rms.mean, self.rms.var, self.rms.count = state["mean"], state["var"], state["count"]
-        self.returns = state["returns"].copy()
-
-
-class _PrefixedWriter(KVWriter):
-    """Writes a model's scalars into a shared writer under ``prefix`` (``drone_0/``)."""
-
-    def __init__(self, inner: KVWriter, prefix: str) -> None:
-        self.inner, self.prefix = inner, prefix
-
-    def write(
-        self, key_values: dict[str, Any], key_excluded: dict[str, tuple[str, ...]], step: int = 0
-    ) -> None:
-        p = self.prefix
-        self.inner.write(
-            {p + k: v for k, v in key_values.items()},
-            {p + k: v for k, v in key_excluded.items()},
-            step,
-        )
-
-    def close(self) -> None:
-        """The shared writer is closed by the coordinator."""
-
-
 @dataclass
 class _Learner:
     name: str
@@ -150,20 +107,6 @@ class _Learner:
     env: DroneVecEnv | TeamVecEnv
     drones: list[int]
     normalizer: ReturnNormalizer | None
-
-
-@contextlib.contextmanager
-def _no_distribution_validation() -> Iterator[None]:
-    """Skip torch's argument checks on distributions (about 60 us per policy call here).
-
-    Observations and losses are checked for NaN/inf by the coordinator instead.
-    """
-    previous = th.distributions.Distribution._validate_args
-    th.distributions.Distribution.set_default_validate_args(False)
-    try:
-        yield
-    finally:
-        th.distributions.Distribution.set_default_validate_args(previous)
 
 
 class Coordinator:
@@ -193,7 +136,7 @@ class Coordinator:
         total_world_steps: int | None = None,
     ) -> None:
         self.world_cfg, self.learner, self.n_worlds, self.seed = world, learner, n_worlds, seed
-        outside = _global_rng_state()  # SB3 reseeds the global generators: restored below
+        outside = global_rng_state()  # SB3 reseeds the global generators: restored below
         self.log_interval = log_interval
         teammates = dict(teammates or {})
         bad = sorted(set(teammates) - set(range(world.n_drones)))
@@ -221,7 +164,7 @@ class Coordinator:
         self._learners: list[_Learner] = []
         for name, env, drones, mseed in zip(names, envs, groups, self.model_seeds, strict=True):
             model = make_model(learner, env, mseed)  # seeds SB3's global generators first
-            outputs: list[KVWriter] = [_PrefixedWriter(self._tb, name + "/")] if self._tb else []
+            outputs: list[KVWriter] = [PrefixedWriter(self._tb, name + "/")] if self._tb else []
             model.set_logger(Logger(folder=None, output_formats=outputs))
             norm = (
                 ReturnNormalizer(env.num_envs, learner.gamma) if learner.normalize_reward else None
@@ -236,9 +179,9 @@ class Coordinator:
         # and minibatches from numpy's): swapped in while the coordinator works and out again
         # afterwards, so other code in the process (an evaluation, a second coordinator) never
         # shifts this run's random numbers.
-        self._rng = _global_rng_state()
+        self._rng = global_rng_state()
         self._rng_depth = 0
-        _set_global_rng_state(outside)
+        set_global_rng_state(outside)
         self.names = names
         self.ticks = 0
         self.iteration = 0
@@ -257,7 +200,7 @@ class Coordinator:
     # -------------------------------------------------------------------------------- loop
     def train_iteration(self) -> IterationResult:
         """One rollout of ``n_steps`` lockstep ticks, then one update of every model."""
-        with self._own_rng(), _no_distribution_validation():
+        with self._own_rng(), no_distribution_validation():
             episodes = self.collect_rollout()
             losses = self.update()
         n = self.learner.n_steps
@@ -280,15 +223,15 @@ class Coordinator:
         if self._rng_depth:
             yield
             return
-        outside = _global_rng_state()
-        _set_global_rng_state(self._rng)
+        outside = global_rng_state()
+        set_global_rng_state(self._rng)
         self._rng_depth += 1
         try:
             yield
         finally:
             self._rng_depth -= 1
-            self._rng = _global_rng_state()
-            _set_global_rng_state(outside)
+            self._rng = global_rng_state()
+            set_global_rng_state(outside)
 
     def _tick(self, episodes: list[dict[str, Any]]) -> None:
         proposals = []
@@ -314,9 +257,9 @@ class Coordinator:
         res = self.joint.last
         assert res is not None
         self.ticks += 1
-        _check_step(res)
+        check_step(res)
         if res.episodes:
-            episodes.extend(_episode_dicts(res, self.ticks, self.n_worlds))
+            episodes.extend(episode_dicts(res, self.ticks, self.n_worlds))
 
     def _store(
         self,
@@ -410,7 +353,7 @@ class Coordinator:
         learned = LearnedTeam([policy_of[d] for d in self.learner_drones], seed=seed)
         if not self.joint.teammates:
             return learned
-        return _MixedTeam(
+        return MixedTeam(
             learned, self.learner_drones, self.joint.teammates, self.world_cfg.n_drones
         )
 
@@ -491,70 +434,3 @@ class Coordinator:
         self.joint.load_state_dict(state["joint"])
         self.ticks, self.iteration = state["ticks"], state["iteration"]
         self._rng = copy.deepcopy(state["rng"])
-
-
-class _MixedTeam:
-    """Learned drones plus fixed teammates, acting as one team."""
-
-    def __init__(
-        self, learned: LearnedTeam, learners: list[int], fixed: dict[int, Any], n_drones: int
-    ) -> None:
-        self.learned, self.learners, self.fixed, self.n_drones = learned, learners, fixed, n_drones
-
-    def reseed(self, key: int) -> None:
-        """Reseed the learned policies' sampler."""
-        self.learned.reseed(key)
-
-    def act(
-        self, obs: np.ndarray, episode_start: np.ndarray, deterministic: bool = True
-    ) -> np.ndarray:
-        """Actions (B, N): learned drones from their policies, the others from theirs."""
-        out = np.zeros(obs.shape[:2], dtype=np.int64)
-        out[:, self.learners] = self.learned.act(
-            obs[:, self.learners], episode_start, deterministic
-        )
-        for i, policy in self.fixed.items():
-            out[:, i] = np.asarray(policy(obs[:, i], episode_start))
-        return out
-
-
-def _global_rng_state() -> dict[str, Any]:
-    return {
-        "numpy": np.random.get_state(),
-        "torch": th.get_rng_state(),
-        "python": random.getstate(),
-    }
-
-
-def _set_global_rng_state(state: dict[str, Any]) -> None:
-    np.random.set_state(state["numpy"])
-    th.set_rng_state(state["torch"])
-    random.setstate(state["python"])
-
-
-def _check_step(res: StepResult) -> None:
-    """Raise ``NonFiniteError`` naming the first NaN/inf observation or reward."""
-    for name, arr in (
-        ("observation", res.final_obs),
-        ("observation", res.obs),
-        ("reward", res.rewards),
-    ):
-        if not np.isfinite(arr).all():
-            where = tuple(int(x) for x in np.argwhere(~np.isfinite(arr))[0])
-            loc = f"world {where[0]}, drone_{where[1]}" + (
-                f", feature {where[2]}" if len(where) > 2 else ""
-            )
-            raise NonFiniteError(f"non-finite {name} at {loc}: {arr[where]!r}")
-
-
-def _episode_dicts(res: StepResult, tick: int, n_worlds: int) -> list[dict[str, Any]]:
-    ep = res.episodes
-    out = []
-    for j in range(len(ep["world"])):
-        d: dict[str, Any] = {k: ep[k][j].item() for k in EPISODE_KEYS}
-        d["world"] = int(ep["world"][j])
-        d["tick"] = tick
-        d["world_steps"] = tick * n_worlds
-        d["drone_returns"] = [float(x) for x in ep["drone_returns"][j]]
-        out.append(d)
-    return out
