@@ -1,7 +1,7 @@
 """The camera footprint: the sector test, and the cells of the coverage grid it sweeps.
 
 A drone's camera sees a circular sector centred on its yaw (``fov_deg`` wide, ``range_m``
-deep). ``in_sector`` is the one test used both for target detection and for the coverage
+deep). ``Sector.contains`` is the one test used both for target detection and for the coverage
 memory. ``CoverageStencil`` finds the coverage cells whose centre lies in a sector by testing
 only the few cells near each drone (a precomputed window of cell offsets) instead of all
 rows x cols cells.
@@ -50,13 +50,6 @@ class Sector:
         return inside
 
 
-def in_sector(
-    dx: np.ndarray, dy: np.ndarray, yaw_cos: np.ndarray, yaw_sin: np.ndarray, cfg: WorldConfig
-) -> np.ndarray:
-    """``Sector(cfg).contains(dx, dy, yaw_cos, yaw_sin)``, for one-off tests."""
-    return Sector(cfg).contains(dx, dy, yaw_cos, yaw_sin)
-
-
 def cell_centres(cfg: WorldConfig) -> np.ndarray:
     """(rows * cols, 2) centres of the coverage grid, row-major from the south-west corner."""
     rows, cols = cfg.grid_shape
@@ -68,7 +61,7 @@ def cell_centres(cfg: WorldConfig) -> np.ndarray:
 class CoverageStencil:
     """The coverage cells a camera sweeps, testing only a window of cells around each drone.
 
-    A cell is swept when its centre lies in the sector (``in_sector``). Any centre within
+    A cell is swept when its centre lies in the sector (``Sector``). Any centre within
     ``range_m`` of a drone in cell (r0, c0) is in rows r0 + dr, columns c0 + dc for offsets
     in a fixed window, so only those (about 25 for the defaults, against 108 cells) are
     tested.

@@ -21,9 +21,12 @@ open):
   truncated at ``max_steps``.
 
 Speed notes: the kinematic state is float32 (SIMD trigonometry is ~10x faster than float64,
-and float32 resolves 4 micrometres at 60 m); the reward accumulators stay float64. The cos and
+and float32 resolves 4 micrometres at 60 m); rewards and returns stay float64. The cos and
 sin of heading and yaw are computed once per step (``heading_cs``, ``yaw_cs``) and reused by
-the position update, the camera, the coverage sweep and the observations.
+the position update, the camera, the coverage sweep and the observations. Per-target work
+runs drone-major (N, B, T) so that reductions over drones run over the leading axis. Small
+arrays (B = 1) are dominated by numpy's per-call overhead, hence the early exits when no
+drone crashed or saw anything, and ``count``/``any_true`` instead of ``sum``/``any``.
 """
 
 from __future__ import annotations
@@ -111,6 +114,8 @@ class BatchedSearchWorld:
         False, an ended world stays frozen until ``reset`` and ignores actions.
     :param track_coverage: keep each drone's swept-cell memory even when the ``coverage``
         feature is off (for the evaluation's area-covered metric).
+
+    The config is read once, here: change it by building a new world.
     """
 
     def __init__(

@@ -188,9 +188,8 @@ def test_noise_free_estimate_is_the_target():
 
 def test_estimate_error_is_small_with_noise_and_nan_before_detection():
     b = 2000
-    w = world(b=b, seed=4, **quiet(n_drones=1, n_targets=2))
-    w.cfg.camera.range_noise_std_m = 0.3
-    w.cfg.camera.bearing_noise_std_deg = 2.0
+    noisy = {"range_noise_std_m": 0.3, "bearing_noise_std_deg": 2.0}
+    w = world(b=b, seed=4, **quiet(n_drones=1, n_targets=2, camera=noisy))
     place(w, [[[20.0, 20.0]]] * b, -30.0, [[28.0, 20.0], [50.0, 40.0]])
     act(w, YAW_LEFT)
     err = np.linalg.norm(w.estimates[:, 0] - w.targets[:, 0], axis=-1)
