@@ -121,6 +121,12 @@ class Coordinator:
     :param log_interval: dump each model's logger every this many iterations.
     :param total_world_steps: planned training length, for SB3's progress (schedules); None
         keeps the progress at the start.
+
+    Attributes: ``models`` (SB3 models, one per learning drone in drone order, or the one
+    shared model), ``names`` (``drone_{i}`` or ``shared``: file and TensorBoard prefixes),
+    ``learner_drones``, ``ticks``, ``world_steps``, ``iteration``, ``n_worlds``,
+    ``model_seeds``, ``world_seed``, ``joint`` (the ``LockstepWorld``), ``summary_writer``.
+    ``state_dict``/``load_state_dict`` are meant to be called between iterations.
     """
 
     def __init__(
