@@ -55,15 +55,19 @@ class BenchOptions:
     """Seed of the worlds and of the pre-drawn actions."""
 
 
-def best_rate(step: Callable[[int], object], units_per_call: float, opts: BenchOptions) -> float:
+def best_rate(
+    step: Callable[[int], object], units_per_call: float, opts: BenchOptions
+) -> tuple[float, float]:
     """Best of ``opts.repeat`` rates (units per second) of calling ``step(i)`` for i = 0, 1, ...
 
-    Each timing calls ``step`` in chunks until at least ``opts.seconds`` have passed.
+    Each timing calls ``step`` in chunks until at least ``opts.seconds`` have passed. Returns
+    the best rate per wall-clock second and per second of this process's CPU time (the
+    second is less disturbed by other processes on a busy machine).
     """
-    best = 0.0
+    best_wall = best_cpu = 0.0
     i = 0
     for _ in range(opts.repeat):
-        calls, start = 0, time.perf_counter()
+        calls, start, cpu_start = 0, time.perf_counter(), time.process_time()
         elapsed = 0.0
         chunk = 1
         while elapsed < opts.seconds:
@@ -73,8 +77,10 @@ def best_rate(step: Callable[[int], object], units_per_call: float, opts: BenchO
             calls += chunk
             chunk = min(chunk * 2, 256)
             elapsed = time.perf_counter() - start
-        best = max(best, calls * units_per_call / elapsed)
-    return best
+        cpu = max(time.process_time() - cpu_start, 1e-9)
+        best_wall = max(best_wall, calls * units_per_call / elapsed)
+        best_cpu = max(best_cpu, calls * units_per_call / cpu)
+    return best_wall, best_cpu
 
 
 def bench_core(features: tuple[str, ...], n_worlds: int, opts: BenchOptions) -> dict[str, Any]:
@@ -89,13 +95,15 @@ def bench_core(features: tuple[str, ...], n_worlds: int, opts: BenchOptions) -> 
     actions = rng.integers(0, N_ACTIONS, size=(n_draws, n_worlds, cfg.n_drones))
     for i in range(8):  # warm-up
         world.step(actions[i])
-    rate = best_rate(lambda i: world.step(actions[i % n_draws]), n_worlds * cfg.n_drones, opts)
+    n = cfg.n_drones
+    rate, cpu_rate = best_rate(lambda i: world.step(actions[i % n_draws]), n_worlds * n, opts)
     return {
         "bench": "core",
         "features": ",".join(features),
         "worlds": n_worlds,
         "drone_steps_per_s": round(rate),
-        "world_steps_per_s": round(rate / cfg.n_drones),
+        "world_steps_per_s": round(rate / n),
+        "drone_steps_per_cpu_s": round(cpu_rate),
     }
 
 
@@ -118,9 +126,11 @@ def bench_pettingzoo(opts: BenchOptions) -> dict[str, Any]:
         acts = draws[i % len(draws)]
         env.step({a: acts[k] for k, a in enumerate(env.agents)})
 
-    rate = best_rate(step, 1.0, opts)
+    rate, cpu_rate = best_rate(step, 1.0, opts)
+    n = len(env.possible_agents)
+    row["drone_steps_per_s"] = round(rate * n)
     row["env_steps_per_s"] = round(rate)
-    row["drone_steps_per_s"] = round(rate * len(env.possible_agents))
+    row["drone_steps_per_cpu_s"] = round(cpu_rate * n)
     return row
 
 
