@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+import yaml
 
 from dronesearch.config import load_config
 from dronesearch.errors import UserError
@@ -223,3 +224,39 @@ def test_time_budget_counts_across_resumes(
     summary = json.loads((run_dir / "summary.json").read_text())
     assert summary["wall_time_s"] == 10.0
     assert summary["ticks"] == 10 * cfg.learner.n_steps  # not 5 + 10 updates
+
+
+def test_resume_tolerates_keys_added_since_but_not_edits(
+    tmp_path: Path, fake: None, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    healthy = _FakeCoordinator.train_iteration
+
+    def interrupt_once(self: _FakeCoordinator) -> Any:
+        if self.ticks == 3 * self.n_steps and not self.resumed:
+            os.kill(os.getpid(), signal.SIGINT)
+        return healthy(self)
+
+    def load(self: _FakeCoordinator, state: dict[str, Any]) -> None:
+        self.rng.bit_generator.state, self.ticks = state["rng"], state["ticks"]
+        self.resumed = True
+
+    monkeypatch.setattr(_FakeCoordinator, "train_iteration", interrupt_once)
+    monkeypatch.setattr(_FakeCoordinator, "load_state_dict", load)
+    run_dir = tmp_path / "old"
+    with pytest.raises(TrainingInterruptedError):
+        run_mod.train_run(_cfg(total_steps=400), run_dir=run_dir, progress=False)
+    # As if written by an older version, before train.keep_checkpoints existed (default 3).
+    path, state = ckpt.load_latest(run_dir / "checkpoints")
+    del state["config"]["train"]["keep_checkpoints"]
+    del state["format"]
+    ckpt.save_checkpoint(path.parent, state["world_steps"], state, keep=3)
+    data = yaml.safe_load((run_dir / "config.yaml").read_text())
+    del data["train"]["keep_checkpoints"]
+    data["learner"]["gamma"] = 0.5
+    (run_dir / "config.yaml").write_text(yaml.safe_dump(data))
+    with pytest.raises(UserError, match=r"\(changed: learner\.gamma\)"):
+        run_mod.resume_run(run_dir, progress=False)
+    data["learner"]["gamma"] = 0.99
+    (run_dir / "config.yaml").write_text(yaml.safe_dump(data))
+    run_mod.resume_run(run_dir, progress=False)
+    assert json.loads((run_dir / "summary.json").read_text())["status"] == "completed"

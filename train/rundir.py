@@ -169,7 +169,14 @@ def check_resumable(run_dir: Path) -> tuple[ExperimentConfig, Path, dict[str, An
         raise UserError(
             f"cannot resume {run_dir}: {exc} (it stopped before its first checkpoint)"
         ) from None
+    # Both sides through today's config types, so a key added since (with its default)
+    # is no change.
     stored = state.get("config")
+    stored = (
+        validate_config(stored, source=f"{path} (its stored config)").to_dict()
+        if isinstance(stored, dict)
+        else None
+    )
     if stored != cfg.to_dict():
         diff = ", ".join(_diff_keys(stored or {}, cfg.to_dict())) or "(unreadable stored config)"
         raise UserError(
