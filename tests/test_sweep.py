@@ -277,6 +277,18 @@ def test_changed_config_with_existing_results_is_refused(tmp_path):
         run_sweep(load_sweep(path), tmp_path / "out", SerialBackend(), fake_trial)
 
 
+def test_results_from_before_a_new_config_key_are_kept(tmp_path):
+    path = write_sweep(tmp_path, TINY)
+    out = tmp_path / "out"
+    run_sweep(load_sweep(path), out, SerialBackend(), fake_trial, log=lambda _: None)
+    trial = out / "tiny" / TRIALS_DIR / "n_drones=2__seed=0" / "trial.json"
+    info = json.loads(trial.read_text())
+    del info["config"]["learner"]["ent_coef"]  # as if written before the key existed
+    trial.write_text(json.dumps(info))
+    again = run_sweep(load_sweep(path), out, SerialBackend(), fake_trial, log=lambda _: None)
+    assert again.ran == [] and len(again.skipped) == 4
+
+
 def test_dry_run_lists_states_and_runs_nothing(tmp_path, capsys):
     path = write_sweep(tmp_path, TINY)
     out = tmp_path / "out"

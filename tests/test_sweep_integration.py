@@ -63,6 +63,8 @@ def check_rows(sweep_dir: Path) -> dict[str, dict[str, str]]:
         assert int(row["train_episodes"]) == len(returns) > 0
         assert float(row["final_train_return"]) == pytest.approx(sum(returns[-k:]) / k)
         assert any((run / "models").iterdir())
+        assert int(row["world_steps"]) >= 320  # the overridden budget, train.total_steps
+        assert float(row["train_wall_time_s"]) > 0
     return rows
 
 

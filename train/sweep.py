@@ -161,8 +161,15 @@ def check_stale(tasks: list[TrialTask]) -> None:
     stale = []
     for task in tasks:
         old = read_json(task.trial_dir / TRIAL_FILE)
-        if old is not None and old.get("config") != _plain(task.config):
-            diff = _diff_keys(old.get("config") or {}, _plain(task.config))
+        if old is None:
+            continue
+        new = _plain(task.config)
+        try:  # through today's types: a key added since, with its default, is no change
+            then = ExperimentConfig.model_validate(old.get("config") or {}).to_dict()
+        except ValueError:
+            then = old.get("config") or {}
+        if then != new:
+            diff = _diff_keys(then, new)
             stale.append(f"{task.trial_id} (differs in {', '.join(diff[:3]) or 'config'})")
     if stale:
         raise UserError(
@@ -269,12 +276,19 @@ def has_checkpoint(run_dir: Path) -> bool:
 
 
 def training_summary(run_dir: Path) -> dict[str, Any]:
-    """Episodes trained and the mean team return of the last 10% of them (metrics.jsonl)."""
+    """Episodes trained and the mean team return of the last 10% of them (metrics.jsonl).
+
+    Also the training wall time and world-steps over every start and resume (summary.json).
+    """
     returns = [float(row["team_return"]) for row in read_metrics(run_dir) if "team_return" in row]
-    if not returns:
-        return {"train_episodes": 0, "final_train_return": None}
     k = max(1, round(len(returns) * FINAL_FRACTION))
-    return {"train_episodes": len(returns), "final_train_return": sum(returns[-k:]) / k}
+    run = read_json(run_dir / "summary.json") or {}
+    return {
+        "train_episodes": len(returns),
+        "final_train_return": sum(returns[-k:]) / k if returns else None,
+        "train_wall_time_s": run.get("wall_time_s"),
+        "world_steps": run.get("world_steps"),
+    }
 
 
 def read_metrics(run_dir: Path) -> list[dict[str, Any]]:
@@ -345,4 +359,7 @@ def _one_line(result: dict[str, Any]) -> str:
         return f"{text} ({result.get('error')})"
     if result.get("final_train_return") is not None:
         text += f", final training return {result['final_train_return']:.1f}"
+    learned = (result.get("eval") or {}).get("learned", {}).get("team_return", {}).get("mean")
+    if isinstance(learned, int | float):
+        text += f", evaluation (learned) {learned:.1f}"
     return text

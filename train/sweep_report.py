@@ -1,7 +1,8 @@
 """The sweep's summary table (CSV + JSON) and plots (matplotlib PNG).
 
 ``summary.csv`` has one row per trial: trial id, one column per grid key path, seed, status,
-wall time, episodes trained, final training return, then every scalar of the evaluation
+wall time of the trial's last attempt, training wall time and world-steps (over every start
+and resume), episodes trained, final training return, then every scalar of the evaluation
 summary as ``eval.<policy>.<metric>``, and the error of a failed trial. ``summary.json``
 holds the same rows plus ``groups``: mean, std (sample, ddof=1) and count over the seeds of
 each grid point, for every numeric column, over the trials with status ok.
@@ -30,6 +31,8 @@ FIXED_COLUMNS = (
     "seed",
     "status",
     "wall_time_s",
+    "train_wall_time_s",
+    "world_steps",
     "train_episodes",
     "final_train_return",
 )
