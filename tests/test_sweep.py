@@ -245,7 +245,12 @@ def test_rerun_skips_done_and_reruns_only_the_deleted_trial(tmp_path):
     quiet = {"log": lambda _: None}
     run_sweep(load_sweep(path), out, SerialBackend(), fake_trial, **quiet)
     sweep_dir = out / "tiny"
-    assert len(executions(sweep_dir)) == 4
+    assert executions(sweep_dir) == [  # seed-major: the whole grid once, then again
+        "n_drones=2__seed=0",
+        "n_drones=3__seed=0",
+        "n_drones=2__seed=1",
+        "n_drones=3__seed=1",
+    ]
     again = run_sweep(load_sweep(path), out, SerialBackend(), fake_trial, **quiet)
     assert len(executions(sweep_dir)) == 4 and again.ran == [] and len(again.skipped) == 4
     shutil.rmtree(sweep_dir / TRIALS_DIR / "n_drones=3__seed=0")

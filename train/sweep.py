@@ -11,7 +11,9 @@ Layout of a sweep folder ``OUT/<name>/``::
         result.json              status ok|failed, wall time, final training return, eval summary
         error.txt                message and traceback of a failed trial
 
-Rerunning the same sweep skips trials whose ``result.json`` says ``ok``, reruns failed and
+Trials run seed-major (every grid point once before any point's second seed), so a sweep
+stopped early already spans the grid. Rerunning the same sweep skips trials whose
+``result.json`` says ``ok``, reruns failed and
 missing ones, and resumes a trial interrupted mid-training from its run's checkpoint. A trial
 that fails is recorded and does not stop the others. The trial function is injectable
 (``trial_fn``) so the bookkeeping can be tested without training.
@@ -131,7 +133,12 @@ def run_sweep(
     skipped = [t.trial_id for t in tasks if trial_state(t) == "done"]
     for trial_id in skipped:
         results[trial_id] = read_json(sweep_dir / TRIALS_DIR / trial_id / RESULT_FILE) or {}
-    pending = [t for t in tasks if t.trial_id not in results]
+    # Seed-major order: every grid point's first seed before any second seed, so a sweep
+    # stopped halfway already covers the whole grid.
+    pending = sorted(
+        (t for t in tasks if t.trial_id not in results),
+        key=lambda t: sweep.spec.seeds.index(t.seed),
+    )
     log(
         f"sweep {sweep.spec.name}: {len(tasks)} trials, {len(skipped)} already done, "
         f"{len(pending)} to run on the {backend.name} backend -> {sweep_dir}"
