@@ -368,13 +368,13 @@ class BatchedSearchWorld:
 
         Returns the (B, T) newly found targets, or None if no world found one.
         """
-        # Offsets from every drone to every target, drone-major (N, B, T) so that the "any
-        # drone saw it" reduction runs over the leading axis (fast in numpy).
-        # order="C" makes the result drone-major in memory too.
-        x, y = self.pos[..., 0].T[..., None], self.pos[..., 1].T[..., None]
-        dx = np.subtract(self.targets[None, :, :, 0], x, order="C")
-        dy = np.subtract(self.targets[None, :, :, 1], y, order="C")
-        yaw_cos, yaw_sin = self.yaw_cs[0].T[..., None], self.yaw_cs[1].T[..., None]
+        # (x, y) offsets from every drone to every target, (2, N, B, T): drone-major, so that
+        # the "any drone saw it" reduction runs over the leading axis (fast in numpy), and
+        # order="C" makes the memory layout drone-major too.
+        targets = self.targets.transpose(2, 0, 1)[:, None]  # (2, 1, B, T)
+        drones = self.pos.transpose(2, 1, 0)[..., None]  # (2, N, B, 1)
+        dx, dy = np.subtract(targets, drones, order="C")
+        yaw_cos, yaw_sin = self.yaw_cs.transpose(0, 2, 1)[..., None]  # (2, N, B, 1)
         in_view = self._camera.contains(dx, dy, yaw_cos, yaw_sin)
         hit = self.rng.random(in_view.shape, dtype=FLOAT) >= self._p_miss  # drawn every step
         if not any_true(in_view):
