@@ -31,13 +31,22 @@ drone crashed or saw anything, and ``count``/``any_true`` instead of ``sum``/``a
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 
 from envs.camera import CoverageStencil, Sector
 from envs.config import WorldConfig
 from envs.observation import ObservationBuilder, observation_bounds
+from envs.results import EPISODE_KEYS, StepResult
+
+__all__ = [
+    "ACTION_NAMES",
+    "EPISODE_KEYS",
+    "FLOAT",
+    "MOVE_DIRECTIONS",
+    "N_ACTIONS",
+    "BatchedSearchWorld",
+    "StepResult",
+]
 
 N_ACTIONS = 6
 ACTION_NAMES = ("north", "east", "south", "west", "yaw_left", "yaw_right")
@@ -46,16 +55,6 @@ MOVE_DIRECTIONS = np.array([np.pi / 2, 0.0, -np.pi / 2, np.pi])
 FLOAT = np.float32
 """dtype of the kinematic state, the targets and the estimates."""
 _SNAP, _ZERO = FLOAT(1e-7), FLOAT(0)  # numpy scalars: cheaper than Python ones in ufuncs
-
-EPISODE_KEYS = (
-    "team_return",
-    "targets_found",
-    "success",
-    "steps",
-    "crashes",
-    "area_covered",
-    "localisation_error_m",
-)
 
 
 def count(mask: np.ndarray) -> np.ndarray:
@@ -70,37 +69,6 @@ def count(mask: np.ndarray) -> np.ndarray:
 def any_true(mask: np.ndarray) -> bool:
     """``mask.any()``, but about 3x faster on small arrays (``count_nonzero`` is lean)."""
     return bool(np.count_nonzero(mask))
-
-
-@dataclass(slots=True)
-class StepResult:
-    """What one batched step returns. B worlds, N drones, D observation features."""
-
-    obs: np.ndarray
-    """(B, N, D) observations after the step; worlds that just ended show their new episode."""
-    final_obs: np.ndarray
-    """(B, N, D) observations at the end of the step, before any automatic reset."""
-    rewards: np.ndarray
-    """(B, N) each drone's reward: the shared reward plus its individual reward (0 for a drone
-    that was already inoperative)."""
-    shared: np.ndarray
-    """(B,) shared team reward of the step (target rewards)."""
-    acted: np.ndarray
-    """(B, N) drone was operative at the start of the step, so its transition counts."""
-    crashed: np.ndarray
-    """(B, N) drone crashed on this step."""
-    terminated: np.ndarray
-    """(B,) all targets found or every drone inoperative."""
-    truncated: np.ndarray
-    """(B,) step limit reached (and not terminated)."""
-    episodes: dict[str, np.ndarray] = field(default_factory=dict)
-    """Statistics of the episodes that ended on this step, keyed by ``EPISODE_KEYS`` plus
-    ``world`` (their world index) and ``drone_returns`` (E, N); empty if none ended."""
-
-    @property
-    def done(self) -> np.ndarray:
-        """(B,) the world's episode ended on this step."""
-        return self.terminated | self.truncated
 
 
 class BatchedSearchWorld:
