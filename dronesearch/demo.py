@@ -1,73 +1,86 @@
-"""``dronesearch demo``: the README's main job (for now): play one episode, write a GIF.
+"""``dronesearch demo``: the README's main job, end to end in a few minutes.
 
-Steps one world of the configured team with a baseline policy and writes the rendered
-episode with ``envs.render.write_episode_video``. Later issues make the demo train and
-evaluate first; the policy registry below is where trained or scripted teams plug in.
+1. trains ``configs/fast.yaml`` (independent A2C per drone, 64 worlds) for a short budget;
+2. evaluates the trained team against the random, wall-avoiding and sweep baselines on the
+   same paired episodes and prints the table (beside the paper's figures);
+3. plots the training curve (as the paper's Fig. 5) and renders one episode of the learned
+   team as a GIF.
+
+Each step is the corresponding CLI command (``train``, ``eval``, ``plot``, ``render``), so
+the demo does nothing a user could not do by hand; it prints the commands it runs.
 """
 
 from __future__ import annotations
 
 import argparse
-from collections.abc import Callable
+import shlex
 from pathlib import Path
 
-import numpy as np
-
-from dronesearch.config import load_config
+from dronesearch.cli import COMMANDS, run_command
 from dronesearch.errors import UserError
-from envs.core import N_ACTIONS
-from envs.render import JointPolicy, write_episode_video
 
-DEFAULT_CONFIG = Path(__file__).resolve().parents[1] / "configs" / "smoke.yaml"
-DEFAULT_OUT = Path("runs/demo/episode.gif")
+FAST_CONFIG = Path(__file__).resolve().parents[1] / "configs" / "fast.yaml"
 
 
-def random_policy(seed: int | None) -> JointPolicy:
-    """Uniform random actions for every drone, from its own seeded generator."""
-    rng = np.random.default_rng(seed)
-
-    def act(obs: np.ndarray, episode_start: np.ndarray) -> np.ndarray:
-        return rng.integers(0, N_ACTIONS, size=obs.shape[:2])
-
-    return act
-
-
-POLICIES: dict[str, Callable[[int | None], JointPolicy]] = {"random": random_policy}
-"""Demo policies by name: a factory taking the run seed and returning a team policy."""
+def build_parser(prog: str) -> argparse.ArgumentParser:
+    """Arguments of the demo."""
+    parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+    parser.add_argument("--config", type=Path, default=FAST_CONFIG, help="%(default)s")
+    parser.add_argument("--out", type=Path, default=Path("runs/demo"), help="%(default)s")
+    parser.add_argument(
+        "--steps",
+        type=int,
+        default=2_000_000,
+        help="training budget in world-steps (default %(default)s: about 2 minutes here)",
+    )
+    parser.add_argument("--episodes", type=int, default=200, help="evaluation episodes per policy")
+    parser.add_argument("--seed", type=int, default=0, help="run seed")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return parser
 
 
 def main(argv: list[str], prog: str = "dronesearch demo") -> int:
-    """Parse the demo's arguments, play one episode and write its video."""
-    parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
-    parser.add_argument(
-        "--config", type=Path, default=DEFAULT_CONFIG, help="experiment YAML (default: %(default)s)"
-    )
-    parser.add_argument(
+    """Train briefly, evaluate against the baselines, plot and render."""
+    args = build_parser(prog).parse_args(argv)
+    if args.steps < 1 or args.episodes < 1:
+        raise UserError("--steps and --episodes must be positive")
+    out: Path = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    before = set(out.iterdir())
+    train_args = [
+        str(args.config),
+        "--seed",
+        str(args.seed),
+        "--out",
+        str(out),
         "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a config value, e.g. --set world.n_drones=3 (repeatable)",
-    )
-    parser.add_argument("--policy", choices=sorted(POLICIES), default="random")
-    parser.add_argument(
-        "--out", type=Path, default=DEFAULT_OUT, help="video path, .gif or .mp4 (%(default)s)"
-    )
-    parser.add_argument("--seed", type=int, default=None, help="world seed (default: config seed)")
-    parser.add_argument("--fps", type=float, default=10.0, help="frames per second")
-    args = parser.parse_args(argv)
-
-    cfg = load_config(args.config, args.overrides)
-    seed = cfg.seed if args.seed is None else args.seed
-    policy = POLICIES[args.policy](seed)
-    try:
-        stats = write_episode_video(cfg.world, policy, args.out, seed=seed, fps=args.fps)
-    except ValueError as exc:
-        raise UserError(str(exc)) from None
+        "train.time_budget_s=null",
+        "--set",
+        f"train.total_steps={args.steps}",
+        "--set",
+        "train.final_eval_episodes=0",
+    ]
+    if args.no_progress:
+        train_args.append("--no-progress")
+    _run("train", train_args)
+    produced = [p for p in set(out.iterdir()) - before if (p / "config.yaml").is_file()]
+    if len(produced) != 1:
+        raise UserError(f"expected one new run folder under {out}, found {len(produced)}")
+    run_dir = produced[0]
+    _run("eval", [str(run_dir), "--episodes", str(args.episodes), "--quiet"])
+    _run("plot", [str(run_dir), "--out", str(out / "training.png"), "--window", "50"])
+    _run("render", [str(run_dir), "--out", str(out / "episode.gif"), "--coverage"])
     print(
-        f"wrote {stats['path']} ({stats['frames']} frames): {args.policy} team, "
-        f"{stats['targets_found']}/{cfg.world.n_targets} targets in {stats['steps']} steps, "
-        f"{stats['crashes']} crashes, team return {stats['team_return']:.1f}"
+        f"\ndemo outputs in {out}/: training.png (curve), episode.gif (learned team), "
+        f"{run_dir.name}/eval/ (eval.json, episodes.csv, returns.png, coverage.png); "
+        f"curves: tensorboard --logdir {run_dir / 'tb'}"
     )
     return 0
+
+
+def _run(command: str, argv: list[str]) -> None:
+    """Run one subcommand like the CLI does; stop the demo if it fails."""
+    print(f"\n$ dronesearch {command} {shlex.join(argv)}", flush=True)
+    status = run_command(COMMANDS[command][0], argv, prog=f"dronesearch {command}")
+    if status != 0:
+        raise SystemExit(status)

@@ -155,16 +155,30 @@ def demo(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
     )
 
 
-def test_demo_command_writes_a_gif(tmp_path):
-    out = tmp_path / "demo" / "episode.gif"
-    proc = demo("--out", str(out), "--seed", "0", cwd=tmp_path)
+def test_demo_trains_evaluates_plots_and_renders(tmp_path):
+    out = tmp_path / "demo"
+    proc = demo(
+        "--config",
+        str(ROOT / "configs" / "smoke.yaml"),
+        "--out",
+        str(out),
+        "--steps",
+        "300",
+        "--episodes",
+        "4",
+        "--no-progress",
+        cwd=tmp_path,
+    )
     assert proc.returncode == 0, proc.stderr
-    assert str(out) in proc.stdout
-    frames = iio.imread(out, index=None)
+    (run_dir,) = [p for p in out.iterdir() if p.is_dir()]
+    assert (run_dir / "models").is_dir() and (run_dir / "eval" / "eval.json").is_file()
+    assert "learned" in proc.stdout and "sweep" in proc.stdout  # the comparison table
+    assert iio.imread(out / "training.png").ndim == 3
+    frames = iio.imread(out / "episode.gif", index=None)
     assert frames.ndim == 4 and frames.shape[0] >= 2
 
 
-def test_demo_bad_output_is_a_user_error(tmp_path):
-    proc = demo("--out", str(tmp_path / "ep.avi"), cwd=tmp_path)
+def test_demo_bad_budget_is_a_user_error(tmp_path):
+    proc = demo("--steps", "0", "--out", str(tmp_path / "d"), cwd=tmp_path)
     assert proc.returncode == 2
-    assert ".gif or .mp4" in proc.stderr and "Traceback" not in proc.stderr
+    assert "--steps" in proc.stderr and "Traceback" not in proc.stderr
