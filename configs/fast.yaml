@@ -6,7 +6,8 @@
 #   rewards (+900 per target, -500 per crash) the critic cannot fit returns in the thousands
 #   and the drones collapse into turning in place (see ../shared/SB3_NOTES.md);
 # - SB3's learning rate 7e-4 and entropy weight 0.01 (the paper: 1e-4, 0.001);
-# - the `time` feature (battery left): each drone learns a time-keyed sweep.
+# - the `time` feature (battery left): each drone learns a time-keyed sweep;
+# - a budget of 12.5 M world-steps: about 10 minutes on 2 CPU cores.
 name: fast
 seed: 0
 world:
@@ -37,6 +38,8 @@ learner:
 train:
   n_worlds: 64
   total_episodes: null
-  time_budget_s: 600
+  # A step budget, not a wall-clock one, so that a config and seed give the same run on any
+  # machine. 12.5 M world-steps took 597 s on the 2-core dev machine (20.9 k world-steps/s).
+  total_steps: 12500000
   torch_threads: 1
   final_eval_episodes: 300
