@@ -52,6 +52,7 @@ def save_checkpoint(folder: Path, world_steps: int, state: dict[str, Any], keep:
             _dump({"format": FORMAT, **state}, fh)
             fh.flush()
             os.fsync(fh.fileno())
+        tmp.chmod(0o644)  # mkstemp makes it private; a checkpoint is an ordinary output
         os.replace(tmp, final)
     except BaseException:
         tmp.unlink(missing_ok=True)
