@@ -19,6 +19,7 @@ features only (by name, through ``envs.observation.feature_index``).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -286,3 +287,10 @@ def baseline_team(
     return ScriptedTeam(
         [make_baseline(name, world, params, i, seed) for i in range(world.n_drones)]
     )
+
+
+def make_teammates(
+    names: Mapping[int, str], world: WorldConfig, params: BaselinesConfig, seed: int
+) -> dict[int, DronePolicy]:
+    """Fixed baseline teammates by drone index (``train.teammates`` of a config)."""
+    return {d: make_baseline(name, world, params, d, seed) for d, name in sorted(names.items())}

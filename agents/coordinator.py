@@ -60,7 +60,6 @@ from stable_baselines3.common.utils import obs_as_tensor
 from agents.config import LearnerConfig
 from agents.factory import make_model
 from agents.lockstep import (
-    MixedTeam,
     PrefixedWriter,
     ReturnNormalizer,
     check_step,
@@ -70,7 +69,7 @@ from agents.lockstep import (
     set_global_rng_state,
 )
 from agents.masked import MaskedRolloutBuffer, NonFiniteError
-from agents.team import DronePolicy, LearnedTeam, TeamPolicy
+from agents.team import DronePolicy, LearnedTeam, MixedTeam, TeamPolicy
 from envs.config import WorldConfig
 from envs.core import BatchedSearchWorld
 from envs.vec_env import DroneVecEnv, LockstepWorld, TeamVecEnv

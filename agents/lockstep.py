@@ -18,7 +18,6 @@ from stable_baselines3.common.logger import KVWriter
 from stable_baselines3.common.running_mean_std import RunningMeanStd
 
 from agents.masked import NonFiniteError
-from agents.team import LearnedTeam
 from envs.core import EPISODE_KEYS, StepResult
 
 
@@ -86,31 +85,6 @@ def no_distribution_validation() -> Iterator[None]:
         yield
     finally:
         th.distributions.Distribution.set_default_validate_args(previous)
-
-
-class MixedTeam:
-    """Learned drones plus fixed teammates, acting as one team."""
-
-    def __init__(
-        self, learned: LearnedTeam, learners: list[int], fixed: dict[int, Any], n_drones: int
-    ) -> None:
-        self.learned, self.learners, self.fixed, self.n_drones = learned, learners, fixed, n_drones
-
-    def reseed(self, key: int) -> None:
-        """Reseed the learned policies' sampler."""
-        self.learned.reseed(key)
-
-    def act(
-        self, obs: np.ndarray, episode_start: np.ndarray, deterministic: bool = True
-    ) -> np.ndarray:
-        """Actions (B, N): learned drones from their policies, the others from theirs."""
-        out = np.zeros(obs.shape[:2], dtype=np.int64)
-        out[:, self.learners] = self.learned.act(
-            obs[:, self.learners], episode_start, deterministic
-        )
-        for i, policy in self.fixed.items():
-            out[:, i] = np.asarray(policy(obs[:, i], episode_start))
-        return out
 
 
 def global_rng_state() -> dict[str, Any]:

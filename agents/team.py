@@ -146,8 +146,18 @@ class LearnedTeam:
         return np.minimum((u > cdf).sum(axis=1), probs.shape[1] - 1).astype(np.int64)
 
     @classmethod
-    def load(cls, models_dir: Path, n_drones: int, algo: str = "A2C", seed: int = 0) -> LearnedTeam:
+    def load(
+        cls,
+        models_dir: Path,
+        n_drones: int,
+        algo: str = "A2C",
+        seed: int = 0,
+        drones: Sequence[int] | None = None,
+    ) -> LearnedTeam:
         """Load ``models_dir/shared.zip`` (one model for all) or ``models_dir/drone_{i}.zip``.
+
+        ``drones`` picks the learning drones of a team with fixed teammates (default: all
+        ``n_drones``); the team then acts for those drones only, in that order.
 
         Raises ``FileNotFoundError`` naming the missing files, ``ValueError`` for an unknown
         algorithm.
@@ -155,12 +165,13 @@ class LearnedTeam:
         if algo not in ALGOS:
             raise ValueError(f"unknown algorithm {algo!r}; expected one of {sorted(ALGOS)}")
         models_dir = Path(models_dir)
+        learners = list(range(n_drones)) if drones is None else list(drones)
         loader = _algo_class(algo)
         shared = models_dir / "shared.zip"
         if shared.is_file():
             model = loader.load(shared, device="cpu")
-            return cls([model.policy] * n_drones, seed=seed)
-        paths = [models_dir / f"drone_{i}.zip" for i in range(n_drones)]
+            return cls([model.policy] * len(learners), seed=seed)
+        paths = [models_dir / f"drone_{i}.zip" for i in learners]
         missing = [p.name for p in paths if not p.is_file()]
         if missing:
             found = sorted(p.name for p in models_dir.glob("*.zip")) if models_dir.is_dir() else []
@@ -200,3 +211,32 @@ class ScriptedTeam:
         """
         cols = [np.asarray(p(obs[:, i], episode_start)) for i, p in enumerate(self.policies)]
         return np.stack(cols, axis=1).astype(np.int64)
+
+
+class MixedTeam:
+    """Learned drones plus fixed teammates, acting as one team."""
+
+    def __init__(
+        self,
+        learned: LearnedTeam,
+        learners: list[int],
+        fixed: dict[int, DronePolicy],
+        n_drones: int,
+    ) -> None:
+        self.learned, self.learners, self.fixed, self.n_drones = learned, learners, fixed, n_drones
+
+    def reseed(self, key: int) -> None:
+        """Reseed the learned policies' sampler."""
+        self.learned.reseed(key)
+
+    def act(
+        self, obs: np.ndarray, episode_start: np.ndarray, deterministic: bool = True
+    ) -> np.ndarray:
+        """Actions (B, N): learned drones from their policies, the others from theirs."""
+        out = np.zeros(obs.shape[:2], dtype=np.int64)
+        out[:, self.learners] = self.learned.act(
+            obs[:, self.learners], episode_start, deterministic
+        )
+        for i, policy in self.fixed.items():
+            out[:, i] = np.asarray(policy(obs[:, i], episode_start))
+        return out

@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from agents.config import BaselinesConfig, LearnerConfig
 from dronesearch.errors import ConfigError
@@ -45,6 +45,23 @@ class ExperimentConfig(BaseModel):
     baselines: BaselinesConfig = Field(default_factory=BaselinesConfig)
     train: TrainConfig = Field(default_factory=TrainConfig)
     eval: EvalConfig = Field(default_factory=EvalConfig)
+
+    @model_validator(mode="after")
+    def _teammates_fit_the_team(self) -> ExperimentConfig:
+        n = self.world.n_drones
+        bad = sorted(d for d in self.train.teammates if not 0 <= d < n)
+        if bad:
+            raise ValueError(
+                f"train.teammates names drones {bad}, but world.n_drones={n} (drones 0..{n - 1})"
+            )
+        if len(self.train.teammates) >= n:
+            raise ValueError("train.teammates drives every drone: leave at least one learner")
+        return self
+
+    @property
+    def learner_drones(self) -> list[int]:
+        """Indices of the drones that learn (all but ``train.teammates``)."""
+        return [d for d in range(self.world.n_drones) if d not in self.train.teammates]
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-data form, as written to ``config.yaml`` in a run folder."""

@@ -20,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from agents.baselines import BASELINES, baseline_team
-from agents.team import LearnedTeam, TeamPolicy
+from agents.baselines import BASELINES, baseline_team, make_teammates
+from agents.team import LearnedTeam, MixedTeam, TeamPolicy
 from dronesearch.config import ExperimentConfig, load_config
 from dronesearch.errors import UserError
 from envs.config import WorldConfig
@@ -74,10 +74,15 @@ def check_policies(
     return list(dict.fromkeys(names))  # drop repeats, keep order
 
 
-def load_learned(run_dir: Path, cfg: ExperimentConfig) -> LearnedTeam:
-    """Load a run's final models and check them against the run's config."""
+def load_learned(run_dir: Path, cfg: ExperimentConfig) -> TeamPolicy:
+    """Load a run's final models and check them against the run's config.
+
+    With ``train.teammates`` the team is the learned drones plus the same fixed baselines
+    they trained with.
+    """
     models = run_dir / "models"
     n = cfg.world.n_drones
+    learners = cfg.learner_drones
     if not models.is_dir() or not any(models.glob("*.zip")):
         hint = (
             " (checkpoints exist: resume the run to finish it)"
@@ -86,16 +91,19 @@ def load_learned(run_dir: Path, cfg: ExperimentConfig) -> LearnedTeam:
         )
         raise UserError(
             f"{run_dir}: no trained models in {models}; expected models/shared.zip or "
-            f"models/drone_0.zip ... drone_{n - 1}.zip{hint}"
+            f"models/drone_{{i}}.zip for drones {learners}{hint}"
         )
     per_drone = sorted(models.glob("drone_*.zip"))
-    if not (models / "shared.zip").is_file() and len(per_drone) != n:
+    if not (models / "shared.zip").is_file() and len(per_drone) != len(learners):
         raise UserError(
             f"{models}: models for {len(per_drone)} drones "
             f"({', '.join(p.name for p in per_drone)}) but the config has n_drones={n}"
+            + (f" of which {len(learners)} learn" if cfg.train.teammates else "")
         )
     try:
-        team = LearnedTeam.load(models, n, algo=cfg.learner.algo, seed=cfg.eval.seed)
+        team = LearnedTeam.load(
+            models, n, algo=cfg.learner.algo, seed=cfg.eval.seed, drones=learners
+        )
     except FileNotFoundError as exc:
         raise UserError(str(exc)) from None
     except (ValueError, KeyError, zipfile.BadZipFile, RuntimeError, EOFError) as exc:
@@ -112,7 +120,10 @@ def load_learned(run_dir: Path, cfg: ExperimentConfig) -> LearnedTeam:
         n_act = getattr(p.action_space, "n", None)
         if n_act != 6:
             raise UserError(f"{models}: drone_{i}'s model has action space {p.action_space}")
-    return team
+    if not cfg.train.teammates:
+        return team
+    fixed = make_teammates(cfg.train.teammates, cfg.world, cfg.baselines, cfg.seed)
+    return MixedTeam(team, learners, fixed, n)
 
 
 @contextlib.contextmanager

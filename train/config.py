@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+TeammateName = Literal["random", "wall_avoiding", "sweep"]
 
 
 class TrainConfig(BaseModel):
@@ -24,6 +28,9 @@ class TrainConfig(BaseModel):
     """How many recent checkpoints to keep."""
     torch_threads: int = Field(1, ge=1)
     """torch.set_num_threads: one is fastest for these small MLPs on 2 cores."""
+    teammates: dict[int, TeammateName] = Field(default_factory=dict)
+    """Drones driven by a fixed baseline instead of learning, e.g. ``{1: wall_avoiding}``;
+    the other drones learn (at least one must). Evaluation plays the same mixed team."""
     final_eval_episodes: int = Field(100, ge=0)
     """Episodes of the quick evaluation printed at the end of training (seeded from
     ``eval.seed``, fresh layouts), played deterministically and stochastically."""

@@ -31,6 +31,7 @@ from typing import Any
 import torch
 from tqdm import tqdm
 
+from agents.baselines import make_teammates
 from dronesearch.config import ExperimentConfig
 from train import checkpoint as ckpt
 from train import rundir
@@ -138,8 +139,12 @@ class _Trainer:
         torch.set_num_threads(self.tc.torch_threads)
         cmod = _coordinator_module()
         tb = self.run_dir / rundir.TB
+        teammates = make_teammates(
+            self.tc.teammates, self.cfg.world, self.cfg.baselines, self.cfg.seed
+        )
         coord = cmod.Coordinator(
             self.cfg.world, self.cfg.learner, n_worlds=self.tc.n_worlds, seed=self.cfg.seed,
+            teammates=teammates or None,
             tensorboard_dir=str(tb) if self.tc.tensorboard else None,
             total_world_steps=self.tc.total_steps,
         )  # fmt: skip
