@@ -2,8 +2,8 @@
 # against one that adds the time left (fast.yaml's default: paper + time) and one that also
 # adds the team's coverage memory. 3 drones, 3 targets, fast settings, evaluated on 500
 # paired episodes.
-# Expected runtime on 2 cores (--workers 2): 9 trials x (600 s training + ~1 min
-# evaluation) in 5 rounds, about 1 hour.
+# Session-sized: one seed and 5 M world-steps per trial; for a fuller run use seeds
+# [0, 1, 2] and drop the total_steps override. Runtime on 2 cores: about 15 minutes.
 #   dronesearch sweep configs/sweeps/features.yaml
 name: features
 description: "Observation: paper features vs + time vs + time + coverage memory"
@@ -11,9 +11,10 @@ base: ../fast.yaml
 grid:
   world.observation.features: [[paper], [paper, time], [paper, time, coverage]]
 overrides:
+  train.total_steps: 5000000
   world.n_drones: 3
   world.n_targets: 3
-seeds: [0, 1, 2]
+seeds: [0]
 eval:
   episodes: 500
   policies: [learned, wall_avoiding]
