@@ -3,7 +3,7 @@
 # adds the team's coverage memory. 3 drones, 3 targets, fast settings, evaluated on 500
 # paired episodes.
 # Session-sized: one seed and 5 M world-steps per trial; for a fuller run use seeds
-# [0, 1, 2] and drop the total_steps override. Runtime on 2 cores: about 15 minutes.
+# [0, 1, 2] and drop the total_steps override. Expected runtime on 2 cores: about 15 minutes.
 #   dronesearch sweep configs/sweeps/features.yaml
 name: features
 description: "Observation: paper features vs + time vs + time + coverage memory"

@@ -2,7 +2,7 @@
 # settings and evaluated on 500 paired episodes (paper: 5 drones reach 1827; no gain past 5).
 # The paper does not say how many seeds. Session-sized: one seed and 5 M world-steps per
 # trial (about half of fast.yaml's budget); for a fuller run use seeds [0, 1, 2] and drop the
-# total_steps override. Runtime on 2 cores (--workers 2): about 30 minutes (more drones make
+# total_steps override. Expected runtime on 2 cores (--workers 2): about 30 minutes (more drones make
 # each world-step slower).
 #   dronesearch sweep configs/sweeps/fig7_team_size.yaml
 name: fig7_team_size
