@@ -17,6 +17,7 @@ allowed (and the nearest valid key for a misspelt one).
 
 from __future__ import annotations
 
+import argparse
 import difflib
 from pathlib import Path
 from typing import Any
@@ -154,3 +155,25 @@ def _allowed_keys(loc: list[str]) -> list[str]:
             return []
         model = ann
     return list(model.model_fields)
+
+
+def diff_key_paths(a: Any, b: Any, prefix: str = "") -> list[str]:
+    """Key paths where two nested plain-data configs differ (for "config changed" errors)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        out: list[str] = []
+        for key in sorted(set(a) | set(b)):
+            out += diff_key_paths(a.get(key), b.get(key), f"{prefix}{key}.")
+        return out
+    return [] if a == b else [prefix.rstrip(".")]
+
+
+def add_set_argument(parser: argparse.ArgumentParser, note: str = "") -> None:
+    """The ``--set key.path=value`` option every config-reading command shares."""
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY.PATH=VALUE",
+        help=f"override a config value, e.g. --set world.n_drones=5 (repeatable){note}",
+    )

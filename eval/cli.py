@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from dronesearch.config import load_config
+from dronesearch.config import add_set_argument, load_config
 from dronesearch.errors import UserError
 from eval.evaluate import POLICIES, evaluate_config, evaluate_run, format_table
 
@@ -36,14 +36,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog=prog, description=DESCRIPTION)
     p.add_argument("run_dir", nargs="?", type=Path, help="a run folder (from dronesearch train)")
     p.add_argument("--config", type=Path, help="evaluate the baselines of this YAML config")
-    p.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a config value (with --config), e.g. --set world.n_drones=5",
-    )
+    add_set_argument(p, " (with --config)")
     p.add_argument(
         "--policies",
         nargs="+",

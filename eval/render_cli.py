@@ -15,7 +15,7 @@ import numpy as np
 
 from agents.baselines import baseline_team
 from agents.team import TeamPolicy
-from dronesearch.config import ExperimentConfig, load_config
+from dronesearch.config import ExperimentConfig, add_set_argument, load_config
 from dronesearch.errors import UserError
 from envs.core import BatchedSearchWorld
 from envs.render import render_world, status_line, write_video
@@ -35,14 +35,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0] if __doc__ else "")
     p.add_argument("run_dir", nargs="?", type=Path, help="a run folder (for --policy learned)")
     p.add_argument("--config", type=Path, help="a YAML config (baselines only)")
-    p.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a config value (with --config)",
-    )
+    add_set_argument(p, " (with --config)")
     p.add_argument(
         "--policy",
         default=None,

@@ -15,6 +15,7 @@ import json
 import sys
 from pathlib import Path
 
+from dronesearch.config import add_set_argument
 from dronesearch.errors import UserError
 from train.errors import TrainingInterruptedError
 
@@ -32,10 +33,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     )
     p.add_argument("--seed", type=int, help="run seed (same as --set seed=N)")
     p.add_argument("--out", type=Path, help="parent folder of the run folder (default: runs/)")
-    p.add_argument(
-        "--set", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
-        help="override a config value, e.g. --set learner.learning_rate=7e-4 (repeatable)",
-    )  # fmt: skip
+    add_set_argument(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
 

@@ -20,15 +20,9 @@ from typing import Any
 
 import numpy as np
 
-METRIC_KEYS = (
-    "team_return",
-    "targets_found",
-    "success",
-    "steps",
-    "crashes",
-    "area_covered",
-    "localisation_error_m",
-)
+from envs.results import EPISODE_KEYS
+
+METRIC_KEYS = EPISODE_KEYS
 """Episode statistics copied into each metrics line (those the coordinator reports)."""
 
 TEAM_TAGS = {

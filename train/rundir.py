@@ -29,7 +29,7 @@ from typing import Any
 import yaml
 
 import dronesearch
-from dronesearch.config import ExperimentConfig, validate_config
+from dronesearch.config import ExperimentConfig, diff_key_paths, validate_config
 from dronesearch.errors import ConfigError, UserError
 from train import checkpoint as ckpt
 
@@ -178,7 +178,9 @@ def check_resumable(run_dir: Path) -> tuple[ExperimentConfig, Path, dict[str, An
         else None
     )
     if stored != cfg.to_dict():
-        diff = ", ".join(_diff_keys(stored or {}, cfg.to_dict())) or "(unreadable stored config)"
+        diff = (
+            ", ".join(diff_key_paths(stored or {}, cfg.to_dict())) or "(unreadable stored config)"
+        )
         raise UserError(
             f"cannot resume {run_dir}: its {CONFIG} differs from the config the run was "
             f"trained with (changed: {diff}). A resumed run keeps its config; to train with "
@@ -202,13 +204,3 @@ def _completed(run_dir: Path) -> bool:
         return bool(json.loads((run_dir / SUMMARY).read_text()).get("status") == "completed")
     except (OSError, ValueError):
         return False
-
-
-def _diff_keys(a: Any, b: Any, prefix: str = "") -> list[str]:
-    """Key paths where two nested plain-data configs differ."""
-    if isinstance(a, dict) and isinstance(b, dict):
-        out: list[str] = []
-        for key in sorted(set(a) | set(b)):
-            out += _diff_keys(a.get(key), b.get(key), f"{prefix}{key}.")
-        return out
-    return [] if a == b else [prefix.rstrip(".")]

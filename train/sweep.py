@@ -32,7 +32,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from dronesearch.config import ExperimentConfig
+from dronesearch.config import ExperimentConfig, diff_key_paths
 from dronesearch.errors import UserError
 from train.backends import Backend
 from train.sweep_spec import Sweep
@@ -176,7 +176,7 @@ def check_stale(tasks: list[TrialTask]) -> None:
         except ValueError:
             then = old.get("config") or {}
         if then != new:
-            diff = _diff_keys(then, new)
+            diff = diff_key_paths(then, new)
             stale.append(f"{task.trial_id} (differs in {', '.join(diff[:3]) or 'config'})")
     if stale:
         raise UserError(
@@ -347,15 +347,6 @@ def _default(obj: Any) -> Any:
     if hasattr(obj, "tolist"):
         return obj.tolist()
     return str(obj)
-
-
-def _diff_keys(a: Any, b: Any, prefix: str = "") -> list[str]:
-    if isinstance(a, dict) and isinstance(b, dict):
-        out: list[str] = []
-        for key in sorted(set(a) | set(b)):
-            out += _diff_keys(a.get(key), b.get(key), f"{prefix}{key}.")
-        return out
-    return [] if a == b else [prefix.rstrip(".")]
 
 
 def _one_line(result: dict[str, Any]) -> str:
