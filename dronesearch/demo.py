@@ -2,7 +2,10 @@
 
 1. trains ``configs/fast.yaml`` (independent A2C per drone, 64 worlds) for a short budget;
 2. evaluates the trained team against the random, wall-avoiding and sweep baselines on the
-   same paired episodes and prints the table (beside the paper's figures);
+   same paired episodes and prints the table (beside the paper's figures). The learned team
+   samples its actions here: after a short training its sampled policy is the better one
+   (measured at 5 M world-steps in docs/REPRODUCTION.md), while after fast.yaml's full
+   budget greedy and sampled agree;
 3. plots the training curve (as the paper's Fig. 5) and renders one episode of the learned
    team as a GIF.
 
@@ -30,8 +33,8 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     parser.add_argument(
         "--steps",
         type=int,
-        default=2_000_000,
-        help="training budget in world-steps (default %(default)s: about 2 minutes here)",
+        default=4_000_000,
+        help="training budget in world-steps (default %(default)s: about 3.5 minutes here)",
     )
     parser.add_argument("--episodes", type=int, default=200, help="evaluation episodes per policy")
     parser.add_argument("--seed", type=int, default=0, help="run seed")
@@ -67,9 +70,12 @@ def main(argv: list[str], prog: str = "dronesearch demo") -> int:
     if len(produced) != 1:
         raise UserError(f"expected one new run folder under {out}, found {len(produced)}")
     run_dir = produced[0]
-    _run("eval", [str(run_dir), "--episodes", str(args.episodes), "--quiet"])
+    _run("eval", [str(run_dir), "--episodes", str(args.episodes), "--stochastic", "--quiet"])
     _run("plot", [str(run_dir), "--out", str(out / "training.png"), "--window", "50"])
-    _run("render", [str(run_dir), "--out", str(out / "episode.gif"), "--coverage"])
+    _run(
+        "render",
+        [str(run_dir), "--out", str(out / "episode.gif"), "--coverage", "--stochastic"],
+    )
     print(
         f"\ndemo outputs in {out}/: training.png (curve), episode.gif (learned team), "
         f"{run_dir.name}/eval/ (eval.json, episodes.csv, returns.png, coverage.png); "
