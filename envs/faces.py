@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -59,3 +59,54 @@ def check_action(agent: str, action: Any) -> int:
 def team_stats(episodes: Mapping[str, np.ndarray], row: int = 0) -> dict[str, Any]:
     """Plain-Python team statistics of one ended episode (``envs.core.EPISODE_KEYS``)."""
     return {key: episodes[key][row].item() for key in EPISODE_KEYS}
+
+
+T = TypeVar("T")
+
+# Docstring sections the PettingZoo and Gymnasium envs share, written once and filled into
+# both by ``fill_shared_docs`` (tests/test_env_docs.py checks them against the spaces).
+SHARED_DOCS = {
+    "action_table": """\
+| action | name      | effect                                                 |
+    |--------|-----------|--------------------------------------------------------|
+    | 0      | north     | move north at 1 m/s for one step                       |
+    | 1      | east      | move east                                              |
+    | 2      | south     | move south                                             |
+    | 3      | west      | move west                                              |
+    | 4      | yaw_left  | hover and turn the camera +30 degrees (counterclockwise)|
+    | 5      | yaw_right | hover and turn the camera -30 degrees (clockwise)      |
+
+    Direction, speed and yaw get zero-mean Gaussian noise (std 0.1 rad, 0.1 m/s, 0.1 rad).""",
+    "observation_table": """\
+| index | name           | min  | max | meaning                                     |
+    |-------|----------------|------|-----|---------------------------------------------|
+    | 0     | x              | 0.0  | 1.0 | east position / area width                  |
+    | 1     | y              | 0.0  | 1.0 | north position / area height                |
+    | 2     | motion_cos     | -1.0 | 1.0 | cos of the direction of motion (0 = east)   |
+    | 3     | motion_sin     | -1.0 | 1.0 | sin of the direction of motion              |
+    | 4     | speed          | 0.0  | 2.0 | speed / commanded speed (0 while hovering)  |
+    | 5     | yaw_cos        | -1.0 | 1.0 | cos of the camera yaw                       |
+    | 6     | yaw_sin        | -1.0 | 1.0 | sin of the camera yaw                       |
+    | 7     | wall_west      | 0.0  | 1.0 | distance to the west wall, capped, / cap    |
+    | 8     | wall_east      | 0.0  | 1.0 | distance to the east wall, capped, / cap    |
+    | 9     | wall_south     | 0.0  | 1.0 | distance to the south wall, capped, / cap   |
+    | 10    | wall_north     | 0.0  | 1.0 | distance to the north wall, capped, / cap   |
+    | 11    | found_fraction | 0.0  | 1.0 | targets the team has found / targets        |
+
+    The ``time`` feature adds ``battery_left`` in [0, 1]; ``coverage`` adds the drone's own
+    swept-cell grid (rows x cols values in {0, 1}). ``envs.observation.observation_layout``
+    lists every index of any configuration.""",
+    "starting_state": """\
+Targets are placed uniformly at random in the area. The drones start together about 3 m
+    from the south and west walls, hovering, with the camera facing along the diagonal into
+    the area (``start: random`` or ``edge`` change this).""",
+}
+
+
+def fill_shared_docs(cls: type[T]) -> type[T]:
+    """Class decorator: replace ``{name}`` placeholders in the docstring with ``SHARED_DOCS``."""
+    doc = cls.__doc__ or ""
+    for key, text in SHARED_DOCS.items():
+        doc = doc.replace("{" + key + "}", text)
+    cls.__doc__ = doc
+    return cls

@@ -11,7 +11,14 @@ from gymnasium import spaces
 
 from envs.config import WorldConfig
 from envs.core import N_ACTIONS, BatchedSearchWorld
-from envs.faces import RENDER_FPS, RENDER_MODES, check_action, resolve_world_config, team_stats
+from envs.faces import (
+    RENDER_FPS,
+    RENDER_MODES,
+    check_action,
+    fill_shared_docs,
+    resolve_world_config,
+    team_stats,
+)
 from envs.render import HumanViewer, render_world, status_line
 
 if TYPE_CHECKING:  # envs.vec_env imports SB3 (and torch); this env must not need them
@@ -29,6 +36,7 @@ class RandomTeammate:
         return np.asarray(self.env.np_random.integers(0, N_ACTIONS, size=obs.shape[0]))
 
 
+@fill_shared_docs
 class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
     """One drone of the search team; its teammates are driven by given policies.
 
@@ -45,47 +53,19 @@ class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
     ## Action Space
     `Discrete(6)`:
 
-    | action | name      | effect                                                 |
-    |--------|-----------|--------------------------------------------------------|
-    | 0      | north     | move north at 1 m/s for one step                       |
-    | 1      | east      | move east                                              |
-    | 2      | south     | move south                                             |
-    | 3      | west      | move west                                              |
-    | 4      | yaw_left  | hover and turn the camera +30 degrees (counterclockwise)|
-    | 5      | yaw_right | hover and turn the camera -30 degrees (clockwise)      |
-
-    Direction, speed and yaw get zero-mean Gaussian noise (std 0.1 rad, 0.1 m/s, 0.1 rad).
+    {action_table}
 
     ## Observation Space
     `Box(low, high, (12,), float32)` with the default ``features: [paper]``:
 
-    | index | name           | min  | max | meaning                                     |
-    |-------|----------------|------|-----|---------------------------------------------|
-    | 0     | x              | 0.0  | 1.0 | east position / area width                  |
-    | 1     | y              | 0.0  | 1.0 | north position / area height                |
-    | 2     | motion_cos     | -1.0 | 1.0 | cos of the direction of motion (0 = east)   |
-    | 3     | motion_sin     | -1.0 | 1.0 | sin of the direction of motion              |
-    | 4     | speed          | 0.0  | 2.0 | speed / commanded speed (0 while hovering)  |
-    | 5     | yaw_cos        | -1.0 | 1.0 | cos of the camera yaw                       |
-    | 6     | yaw_sin        | -1.0 | 1.0 | sin of the camera yaw                       |
-    | 7     | wall_west      | 0.0  | 1.0 | distance to the west wall, capped, / cap    |
-    | 8     | wall_east      | 0.0  | 1.0 | distance to the east wall, capped, / cap    |
-    | 9     | wall_south     | 0.0  | 1.0 | distance to the south wall, capped, / cap   |
-    | 10    | wall_north     | 0.0  | 1.0 | distance to the north wall, capped, / cap   |
-    | 11    | found_fraction | 0.0  | 1.0 | targets the team has found / targets        |
-
-    The ``time`` feature adds ``battery_left`` in [0, 1]; ``coverage`` adds the drone's own
-    swept-cell grid (rows x cols values in {0, 1}). ``envs.observation.observation_layout``
-    lists every index of any configuration.
+    {observation_table}
 
     ## Rewards
     The shared reward, +900 for each target the team newly detects (by any drone), plus the
     drone's individual reward: -0.1 per step while operative and -500 on the step it crashes.
 
     ## Starting State
-    Targets are placed uniformly at random in the area. The drones start together about 3 m
-    from the south and west walls, hovering, with the camera facing along the diagonal into
-    the area (``start: random`` or ``edge`` change this).
+    {starting_state}
 
     ## Episode End
     1. Termination: the controlled drone leaves the area (crash), ``info["crashed"]`` True.
