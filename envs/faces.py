@@ -42,6 +42,12 @@ def resolve_world_config(
     return WorldConfig.model_validate(data)
 
 
+def check_render_mode(render_mode: str | None) -> None:
+    """Raise ``ValueError`` unless ``render_mode`` is None or one of ``RENDER_MODES``."""
+    if render_mode is not None and render_mode not in RENDER_MODES:
+        raise ValueError(f"render_mode must be one of {RENDER_MODES} or None, got {render_mode!r}")
+
+
 def check_action(agent: str, action: Any) -> int:
     """One drone's action as an int, or ``ValueError`` naming the drone and the value."""
     a = np.asarray(action)

@@ -15,6 +15,7 @@ from envs.faces import (
     RENDER_FPS,
     RENDER_MODES,
     check_action,
+    check_render_mode,
     fill_shared_docs,
     resolve_world_config,
     team_stats,
@@ -108,10 +109,7 @@ class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
         scale_px_per_m: float | None = None,
         **overrides: Any,
     ) -> None:
-        if render_mode is not None and render_mode not in RENDER_MODES:
-            raise ValueError(
-                f"render_mode must be one of {RENDER_MODES} or None, got {render_mode!r}"
-            )
+        check_render_mode(render_mode)
         self.cfg = resolve_world_config(config, overrides)
         n = self.cfg.n_drones
         if not 0 <= drone < n:
