@@ -34,7 +34,7 @@ from envs.faces import (
     resolve_world_config,
     team_stats,
 )
-from envs.render import HumanViewer, render_world, status_line
+from envs.render import EnvRenderer
 
 
 @fill_shared_docs
@@ -113,7 +113,6 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self.cfg = resolve_world_config(config, overrides)
         self.render_mode = render_mode
         self.show_coverage = show_coverage
-        self.scale_px_per_m = scale_px_per_m
         self.world = BatchedSearchWorld(
             self.cfg, n_worlds=1, seed=None, autoreset=False, track_coverage=show_coverage
         )
@@ -125,7 +124,13 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
             a: spaces.Box(low, high, dtype=np.float32) for a in self.possible_agents
         }
         self.action_spaces = {a: spaces.Discrete(N_ACTIONS) for a in self.possible_agents}
-        self._viewer: HumanViewer | None = None
+        self._renderer = EnvRenderer(
+            render_mode,
+            self.metadata["render_fps"],
+            self.metadata["name"],
+            scale_px_per_m,
+            show_coverage,
+        )
 
     def observation_space(self, agent: str) -> spaces.Box:
         """The (cached) observation space of one drone."""
@@ -202,23 +207,11 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
 
     def render(self) -> np.ndarray | None:
         """A frame (``rgb_array``), a window update (``human``), or None without a mode."""
-        if self.render_mode is None:
-            return None
-        frame = render_world(
-            self.world, 0, self.scale_px_per_m, self.show_coverage, status_line(self.world)
-        )
-        if self.render_mode == "rgb_array":
-            return frame
-        if self._viewer is None:
-            self._viewer = HumanViewer(self.metadata["render_fps"], self.metadata["name"])
-        self._viewer.show(frame)
-        return None
+        return self._renderer.render(self.world)
 
     def close(self) -> None:
         """Close the human-mode window, if any."""
-        if self._viewer is not None:
-            self._viewer.close()
-            self._viewer = None
+        self._renderer.close()
 
 
 def parallel_env(**kwargs: Any) -> DroneSearchParallelEnv:

@@ -226,6 +226,44 @@ class HumanViewer:
             self._fig = None
 
 
+class EnvRenderer:
+    """``render()`` and ``close()`` of the env faces, for world 0 of a batched world.
+
+    ``rgb_array`` returns the frame; ``human`` shows it in a ``HumanViewer`` window opened on
+    first use; no mode renders nothing.
+    """
+
+    def __init__(
+        self,
+        mode: str | None,
+        fps: float,
+        title: str,
+        scale_px_per_m: float | None = None,
+        show_coverage: bool = False,
+    ) -> None:
+        self.mode, self.fps, self.title = mode, fps, title
+        self.scale_px_per_m, self.show_coverage = scale_px_per_m, show_coverage
+        self._viewer: HumanViewer | None = None
+
+    def render(self, world: BatchedSearchWorld) -> np.ndarray | None:
+        """A frame (``rgb_array``), a window update (``human``), or None without a mode."""
+        if self.mode is None:
+            return None
+        frame = render_world(world, 0, self.scale_px_per_m, self.show_coverage, status_line(world))
+        if self.mode == "rgb_array":
+            return frame
+        if self._viewer is None:
+            self._viewer = HumanViewer(self.fps, self.title)
+        self._viewer.show(frame)
+        return None
+
+    def close(self) -> None:
+        """Close the human-mode window, if any."""
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None
+
+
 def write_video(
     frames: Sequence[np.ndarray] | np.ndarray, path: str | Path, fps: float = 10.0
 ) -> Path:

@@ -20,7 +20,7 @@ from envs.faces import (
     resolve_world_config,
     team_stats,
 )
-from envs.render import HumanViewer, render_world, status_line
+from envs.render import EnvRenderer
 
 if TYPE_CHECKING:  # envs.vec_env imports SB3 (and torch); this env must not need them
     from envs.vec_env import TeammatePolicy
@@ -117,7 +117,6 @@ class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
         self.drone = drone
         self.render_mode = render_mode
         self.show_coverage = show_coverage
-        self.scale_px_per_m = scale_px_per_m
         others = [i for i in range(n) if i != drone]
         given: Mapping[int, TeammatePolicy]
         if teammates is None:
@@ -140,7 +139,13 @@ class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
         self.action_space = spaces.Discrete(N_ACTIONS)
         self._obs = np.zeros((1, n, self.world.obs_dim), dtype=np.float32)
         self._start = np.ones(1, dtype=bool)
-        self._viewer: HumanViewer | None = None
+        self._renderer = EnvRenderer(
+            render_mode,
+            self.metadata["render_fps"],
+            "DroneSearch-v0",
+            scale_px_per_m,
+            show_coverage,
+        )
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -188,20 +193,8 @@ class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
 
     def render(self) -> np.ndarray | None:
         """A frame (``rgb_array``), a window update (``human``), or None without a mode."""
-        if self.render_mode is None:
-            return None
-        frame = render_world(
-            self.world, 0, self.scale_px_per_m, self.show_coverage, status_line(self.world)
-        )
-        if self.render_mode == "rgb_array":
-            return frame
-        if self._viewer is None:
-            self._viewer = HumanViewer(self.metadata["render_fps"], "DroneSearch-v0")
-        self._viewer.show(frame)
-        return None
+        return self._renderer.render(self.world)
 
     def close(self) -> None:
         """Close the human-mode window, if any."""
-        if self._viewer is not None:
-            self._viewer.close()
-            self._viewer = None
+        self._renderer.close()
