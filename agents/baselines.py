@@ -23,10 +23,10 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from agents.config import BaselinesConfig
-from agents.team import DronePolicy, ScriptedTeam
-from envs.config import WorldConfig
-from envs.observation import feature_index
+from dronesearch.agents.config import BaselinesConfig
+from dronesearch.agents.team import DronePolicy, ScriptedTeam
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.observation import feature_index
 
 BASELINES = ("random", "wall_avoiding", "sweep")
 """Names accepted by ``make_baseline``."""

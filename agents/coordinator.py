@@ -57,9 +57,9 @@ from stable_baselines3.common.logger import KVWriter, Logger, TensorBoardOutputF
 from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 from stable_baselines3.common.utils import obs_as_tensor
 
-from agents.config import LearnerConfig
-from agents.factory import make_model
-from agents.lockstep import (
+from dronesearch.agents.config import LearnerConfig
+from dronesearch.agents.factory import make_model
+from dronesearch.agents.lockstep import (
     PrefixedWriter,
     ReturnNormalizer,
     check_step,
@@ -68,11 +68,11 @@ from agents.lockstep import (
     no_distribution_validation,
     set_global_rng_state,
 )
-from agents.masked import MaskedRolloutBuffer, NonFiniteError
-from agents.team import DronePolicy, LearnedTeam, MixedTeam, TeamPolicy
-from envs.config import WorldConfig
-from envs.core import BatchedSearchWorld
-from envs.vec_env import DroneVecEnv, LockstepWorld, TeamVecEnv
+from dronesearch.agents.masked import MaskedRolloutBuffer, NonFiniteError
+from dronesearch.agents.team import DronePolicy, LearnedTeam, MixedTeam, TeamPolicy
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import BatchedSearchWorld
+from dronesearch.envs.vec_env import DroneVecEnv, LockstepWorld, TeamVecEnv
 
 __all__ = ["Coordinator", "IterationResult", "NonFiniteError", "ReturnNormalizer"]
 

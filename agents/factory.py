@@ -14,8 +14,8 @@ import torch as th
 from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 from stable_baselines3.common.vec_env import VecEnv
 
-from agents.config import LearnerConfig
-from agents.masked import MASKED_ALGOS, PLAIN_ALGOS
+from dronesearch.agents.config import LearnerConfig
+from dronesearch.agents.masked import MASKED_ALGOS, PLAIN_ALGOS
 
 ACTIVATIONS: dict[str, type[th.nn.Module]] = {"relu": th.nn.ReLU, "tanh": th.nn.Tanh}
 

@@ -17,8 +17,8 @@ import torch as th
 from stable_baselines3.common.logger import KVWriter
 from stable_baselines3.common.running_mean_std import RunningMeanStd
 
-from agents.masked import NonFiniteError
-from envs.core import EPISODE_KEYS, StepResult
+from dronesearch.agents.masked import NonFiniteError
+from dronesearch.envs.core import EPISODE_KEYS, StepResult
 
 
 class ReturnNormalizer:

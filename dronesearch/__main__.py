@@ -2,6 +2,6 @@
 
 import sys
 
-from dronesearch.cli import main
+from dronesearch.cli.main import main
 
 sys.exit(main())

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from envs.config import WorldConfig
+from dronesearch.envs.config import WorldConfig
 
 EDGE_SLACK = 1e-5
 """Relative slack of the sector test, so that a point exactly on the sector's edge (at the

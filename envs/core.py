@@ -33,10 +33,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from envs.camera import CoverageStencil, Sector
-from envs.config import WorldConfig
-from envs.observation import ObservationBuilder, observation_bounds
-from envs.results import EPISODE_KEYS, StepResult
+from dronesearch.envs.camera import CoverageStencil, Sector
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.observation import ObservationBuilder, observation_bounds
+from dronesearch.envs.results import EPISODE_KEYS, StepResult
 
 __all__ = [
     "ACTION_NAMES",

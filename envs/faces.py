@@ -7,8 +7,8 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from envs.config import WorldConfig
-from envs.core import EPISODE_KEYS, N_ACTIONS
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import EPISODE_KEYS, N_ACTIONS
 
 RENDER_MODES = ["rgb_array", "human"]
 RENDER_FPS = 10

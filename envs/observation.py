@@ -33,10 +33,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from envs.config import WorldConfig
+from dronesearch.envs.config import WorldConfig
 
 if TYPE_CHECKING:
-    from envs.core import BatchedSearchWorld
+    from dronesearch.envs.core import BatchedSearchWorld
 
 PAPER_FEATURES: tuple[tuple[str, float, float], ...] = (
     ("x", 0.0, 1.0),

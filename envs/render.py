@@ -22,8 +22,8 @@ import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
 if TYPE_CHECKING:
-    from envs.config import WorldConfig
-    from envs.core import BatchedSearchWorld
+    from dronesearch.envs.config import WorldConfig
+    from dronesearch.envs.core import BatchedSearchWorld
 
 FIT_PX = 480
 """With no explicit scale, the longer side of the area is drawn this many pixels long (the
@@ -327,7 +327,7 @@ def write_episode_video(
     :param show_coverage: shade the team's swept cells.
     :returns: the episode's statistics (``envs.core.EPISODE_KEYS``), ``frames`` and ``path``.
     """
-    from envs.core import EPISODE_KEYS, BatchedSearchWorld
+    from dronesearch.envs.core import EPISODE_KEYS, BatchedSearchWorld
 
     world = BatchedSearchWorld(cfg, n_worlds=1, seed=seed, autoreset=False, track_coverage=True)
     obs = world.reset(seed=seed)

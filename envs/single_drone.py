@@ -9,9 +9,9 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from envs.config import WorldConfig
-from envs.core import N_ACTIONS, BatchedSearchWorld
-from envs.faces import (
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import N_ACTIONS, BatchedSearchWorld
+from dronesearch.envs.faces import (
     RENDER_FPS,
     RENDER_MODES,
     check_action,
@@ -20,10 +20,10 @@ from envs.faces import (
     resolve_world_config,
     team_stats,
 )
-from envs.render import EnvRenderer
+from dronesearch.envs.render import EnvRenderer
 
 if TYPE_CHECKING:  # envs.vec_env imports SB3 (and torch); this env must not need them
-    from envs.vec_env import TeammatePolicy
+    from dronesearch.envs.vec_env import TeammatePolicy
 
 
 class RandomTeammate:

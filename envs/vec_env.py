@@ -35,7 +35,7 @@ import numpy as np
 from gymnasium import spaces
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvStepReturn
 
-from envs.core import N_ACTIONS, BatchedSearchWorld, StepResult
+from dronesearch.envs.core import N_ACTIONS, BatchedSearchWorld, StepResult
 
 TeammatePolicy = Callable[[np.ndarray, np.ndarray], np.ndarray]
 """A policy driving one drone in every world: (obs (B, D), episode_start (B,)) -> actions (B,)."""

@@ -1,0 +1,1 @@
+"""Evaluation: paired episodes of learned and baseline teams, statistics and figures."""

@@ -13,9 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from agents.team import TeamPolicy
-from envs.config import WorldConfig
-from envs.core import EPISODE_KEYS, BatchedSearchWorld
+from dronesearch.agents.team import TeamPolicy
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import EPISODE_KEYS, BatchedSearchWorld
 
 EXTRA_KEYS = ("episode", "drone_returns", "targets", "found", "coverage_grid")
 """Keys returned besides ``EPISODE_KEYS``: the episode index, each drone's return (E, N),

@@ -20,14 +20,14 @@ from typing import Any
 
 import numpy as np
 
-from agents.baselines import BASELINES, baseline_team, make_teammates
-from agents.team import LearnedTeam, MixedTeam, TeamPolicy
-from dronesearch.config import ExperimentConfig, load_config
-from dronesearch.errors import UserError
-from envs.config import WorldConfig
-from envs.core import EPISODE_KEYS, BatchedSearchWorld
-from eval.episodes import play_episodes
-from eval.stats import compare, json_safe, summarize
+from dronesearch.agents.baselines import BASELINES, baseline_team, make_teammates
+from dronesearch.agents.team import LearnedTeam, MixedTeam, TeamPolicy
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import EPISODE_KEYS, BatchedSearchWorld
+from dronesearch.eval.episodes import play_episodes
+from dronesearch.eval.stats import compare, json_safe, summarize
+from dronesearch.experiment.config import ExperimentConfig, load_config
+from dronesearch.experiment.errors import UserError
 
 POLICIES = ("learned", *BASELINES)
 """Every policy name ``dronesearch eval`` accepts."""
@@ -290,7 +290,7 @@ def write_outputs(
     world: WorldConfig,
 ) -> None:
     """Write eval.json, episodes.csv, returns.png and coverage.png into ``out_dir``."""
-    from eval.plots import plot_coverage, plot_returns
+    from dronesearch.eval.plots import plot_coverage, plot_returns
 
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "eval.json").write_text(json.dumps(json_safe(summary), indent=2) + "\n")

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from envs.config import WorldConfig
+from dronesearch.envs.config import WorldConfig
 
 LABELS = {
     "learned": "learned (ours)",

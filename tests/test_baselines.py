@@ -7,12 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from agents.baselines import BASELINES, SweepPolicy, baseline_team, make_baseline
-from agents.config import BaselinesConfig
-from envs.config import WorldConfig
-from envs.core import BatchedSearchWorld
-from envs.observation import build_observations
-from eval.episodes import play_episodes
+from dronesearch.agents.baselines import BASELINES, SweepPolicy, baseline_team, make_baseline
+from dronesearch.agents.config import BaselinesConfig
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import BatchedSearchWorld
+from dronesearch.envs.observation import build_observations
+from dronesearch.eval.episodes import play_episodes
 
 PAPER = WorldConfig()
 NOISELESS = {"noise": {"direction_std_rad": 0.0, "speed_std_mps": 0.0, "yaw_std_rad": 0.0}}

@@ -7,6 +7,7 @@ logic alone, in milliseconds; tests/test_resume.py does the same with the real l
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import pickle
@@ -19,12 +20,12 @@ import numpy as np
 import pytest
 import yaml
 
-from dronesearch.config import load_config
-from dronesearch.errors import UserError
-from train import checkpoint as ckpt
-from train import run as run_mod
-from train.errors import TrainingDivergedError, TrainingInterruptedError
-from train.metrics import read_metrics
+from dronesearch.agents.masked import NonFiniteError
+from dronesearch.experiment import checkpoint as ckpt
+from dronesearch.experiment.config import load_config
+from dronesearch.experiment.errors import TrainingDivergedError, TrainingInterruptedError, UserError
+from dronesearch.train import run as run_mod
+from dronesearch.train.metrics import read_metrics
 
 SMOKE = Path(__file__).resolve().parent.parent / "configs" / "smoke.yaml"
 
@@ -68,10 +69,6 @@ def test_unreadable_newest_falls_back(tmp_path: Path) -> None:
 
 
 # ----------------------------------------------------------------- trainer, with a fake
-class _NonFiniteError(RuntimeError):
-    pass
-
-
 class _FakeTeam:
     def __init__(self, n: int) -> None:
         self.n_drones = n
@@ -91,6 +88,7 @@ class _FakeCoordinator:
         self.ticks = 0
         self.models: list[Any] = []
         self.resumed = False
+        self.summary_writer = None
 
     @property
     def world_steps(self) -> int:
@@ -100,7 +98,9 @@ class _FakeCoordinator:
         self.ticks += self.n_steps
         eps = [
             {"team_return": float(self.rng.normal()), "targets_found": 1, "success": True,
-             "steps": int(self.rng.integers(1, 60)), "crashes": 0, "tick": self.ticks}
+             "steps": int(self.rng.integers(1, 60)), "crashes": 0, "area_covered": 0.5,
+             "localisation_error_m": 0.0, "tick": self.ticks, "world": 0,
+             "drone_returns": [0.0] * self.n_drones}
             for _ in range(int(self.rng.integers(0, 3)))
         ]  # fmt: skip
         return types.SimpleNamespace(episodes=eps, world_steps=self.n_steps * self.n_worlds)
@@ -118,11 +118,17 @@ class _FakeCoordinator:
     def team(self) -> _FakeTeam:
         return _FakeTeam(self.n_drones)
 
+    def close(self) -> None:
+        pass
+
 
 @pytest.fixture
-def fake(monkeypatch: pytest.MonkeyPatch) -> None:
-    mod = types.SimpleNamespace(Coordinator=_FakeCoordinator, NonFiniteError=_NonFiniteError)
-    monkeypatch.setattr(run_mod, "_coordinator_module", lambda: mod)
+def fake() -> types.SimpleNamespace:
+    """``train_run`` and ``resume_run`` with the fake coordinator injected."""
+    return types.SimpleNamespace(
+        train_run=functools.partial(run_mod.train_run, coordinator=_FakeCoordinator),
+        resume_run=functools.partial(run_mod.resume_run, coordinator=_FakeCoordinator),
+    )
 
 
 def _cfg(**train: Any) -> Any:
@@ -138,10 +144,10 @@ def _strip(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 
 def test_crash_while_checkpointing_then_resume_matches(
-    tmp_path: Path, fake: None, monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, fake: types.SimpleNamespace, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     cfg = _cfg(total_steps=2000, checkpoint_every_steps=256, keep_checkpoints=2)
-    ref = run_mod.train_run(cfg, run_dir=tmp_path / "ref", progress=False)
+    ref = fake.train_run(cfg, run_dir=tmp_path / "ref", progress=False)
 
     calls = {"n": 0}
     real_dump = ckpt._dump
@@ -156,35 +162,35 @@ def test_crash_while_checkpointing_then_resume_matches(
     monkeypatch.setattr(ckpt, "_dump", dump_or_crash)
     run_dir = tmp_path / "crashy"
     with pytest.raises(OSError, match="power cut"):
-        run_mod.train_run(cfg, run_dir=run_dir, progress=False)
+        fake.train_run(cfg, run_dir=run_dir, progress=False)
     monkeypatch.setattr(ckpt, "_dump", real_dump)
     _, state = ckpt.load_latest(run_dir / "checkpoints")
     assert state["world_steps"] == 512  # the second checkpoint; the third never appeared
     assert len(read_metrics(run_dir / "metrics.jsonl")) > state["loop"]["metrics_lines"]
 
-    run_mod.resume_run(run_dir, progress=False)
+    fake.resume_run(run_dir, progress=False)
     assert _strip(read_metrics(run_dir / "metrics.jsonl")) == _strip(
         read_metrics(ref / "metrics.jsonl")
     )
     assert len(ckpt.list_checkpoints(run_dir / "checkpoints")) == 2
     with pytest.raises(UserError, match="already finished"):
-        run_mod.resume_run(run_dir, progress=False)
+        fake.resume_run(run_dir, progress=False)
 
 
 def test_nonfinite_stops_and_keeps_last_good_checkpoint(
-    tmp_path: Path, fake: None, monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, fake: types.SimpleNamespace, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     healthy = _FakeCoordinator.train_iteration
 
     def poisoned(self: _FakeCoordinator) -> Any:
         if self.ticks >= 150:
-            raise _NonFiniteError("drone_1: value loss is nan")
+            raise NonFiniteError("drone_1: value loss is nan")
         return healthy(self)
 
     monkeypatch.setattr(_FakeCoordinator, "train_iteration", poisoned)
     cfg = _cfg(total_steps=2000, checkpoint_every_steps=256)
     with pytest.raises(TrainingDivergedError, match="drone_1: value loss is nan") as info:
-        run_mod.train_run(cfg, run_dir=tmp_path / "nan", progress=False)
+        fake.train_run(cfg, run_dir=tmp_path / "nan", progress=False)
     assert "ckpt_000000000512.pkl" in str(info.value)
     names = [p.name for p in ckpt.list_checkpoints(tmp_path / "nan" / "checkpoints")]
     assert names[-1] == "ckpt_000000000512.pkl"
@@ -192,7 +198,7 @@ def test_nonfinite_stops_and_keeps_last_good_checkpoint(
 
 
 def test_time_budget_counts_across_resumes(
-    tmp_path: Path, fake: None, monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, fake: types.SimpleNamespace, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """A fake clock: every update takes exactly 1 s, the budget is 10 s over both sessions."""
     clock = [0.0]
@@ -217,17 +223,17 @@ def test_time_budget_counts_across_resumes(
     )  # fmt: skip
     run_dir = tmp_path / "timed"
     with pytest.raises(TrainingInterruptedError):
-        run_mod.train_run(cfg, run_dir=run_dir, progress=False)
+        fake.train_run(cfg, run_dir=run_dir, progress=False)
     _, state = ckpt.load_latest(run_dir / "checkpoints")
     assert state["loop"]["elapsed_s"] == 5.0
-    run_mod.resume_run(run_dir, progress=False)
+    fake.resume_run(run_dir, progress=False)
     summary = json.loads((run_dir / "summary.json").read_text())
     assert summary["wall_time_s"] == 10.0
     assert summary["ticks"] == 10 * cfg.learner.n_steps  # not 5 + 10 updates
 
 
 def test_resume_tolerates_keys_added_since_but_not_edits(
-    tmp_path: Path, fake: None, monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, fake: types.SimpleNamespace, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     healthy = _FakeCoordinator.train_iteration
 
@@ -244,7 +250,7 @@ def test_resume_tolerates_keys_added_since_but_not_edits(
     monkeypatch.setattr(_FakeCoordinator, "load_state_dict", load)
     run_dir = tmp_path / "old"
     with pytest.raises(TrainingInterruptedError):
-        run_mod.train_run(_cfg(total_steps=400), run_dir=run_dir, progress=False)
+        fake.train_run(_cfg(total_steps=400), run_dir=run_dir, progress=False)
     # As if written by an older version, before train.keep_checkpoints existed (default 3).
     path, state = ckpt.load_latest(run_dir / "checkpoints")
     del state["config"]["train"]["keep_checkpoints"]
@@ -255,8 +261,8 @@ def test_resume_tolerates_keys_added_since_but_not_edits(
     data["learner"]["gamma"] = 0.5
     (run_dir / "config.yaml").write_text(yaml.safe_dump(data))
     with pytest.raises(UserError, match=r"\(changed: learner\.gamma\)"):
-        run_mod.resume_run(run_dir, progress=False)
+        fake.resume_run(run_dir, progress=False)
     data["learner"]["gamma"] = 0.99
     (run_dir / "config.yaml").write_text(yaml.safe_dump(data))
-    run_mod.resume_run(run_dir, progress=False)
+    fake.resume_run(run_dir, progress=False)
     assert json.loads((run_dir / "summary.json").read_text())["status"] == "completed"

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from dronesearch.config import load_config
-from dronesearch.errors import ConfigError, UserError
-from envs.config import WorldConfig
+from dronesearch.envs.config import WorldConfig
+from dronesearch.experiment.config import load_config
+from dronesearch.experiment.errors import ConfigError, UserError
 
 
 @pytest.mark.parametrize(

@@ -9,14 +9,14 @@ import pytest
 import torch as th
 from stable_baselines3 import A2C
 
-from agents.baselines import RandomPolicy
-from agents.config import LearnerConfig
-from agents.coordinator import Coordinator, NonFiniteError, ReturnNormalizer
-from agents.factory import make_model
-from agents.team import LearnedTeam
-from envs.config import WorldConfig
-from envs.core import BatchedSearchWorld
-from envs.vec_env import LockstepWorld
+from dronesearch.agents.baselines import RandomPolicy
+from dronesearch.agents.config import LearnerConfig
+from dronesearch.agents.coordinator import Coordinator, NonFiniteError, ReturnNormalizer
+from dronesearch.agents.factory import make_model
+from dronesearch.agents.team import LearnedTeam
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import BatchedSearchWorld
+from dronesearch.envs.vec_env import LockstepWorld
 
 # Small area, corner start: random drones crash often, so masked slots occur in every test.
 WORLD = WorldConfig(area_width_m=12, area_height_m=12, max_steps=40, n_drones=3, n_targets=2)

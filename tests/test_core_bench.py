@@ -6,8 +6,8 @@ import json
 
 import pytest
 
-from dronesearch import bench
-from dronesearch.errors import UserError
+from dronesearch.cli import bench
+from dronesearch.experiment.errors import UserError
 
 QUICK = ["--seconds", "0.01", "--repeat", "1", "--worlds", "1,3"]
 
@@ -40,9 +40,10 @@ def test_world_suite_table(capsys):
     assert "load average" in text
 
 
-def test_suites_are_lazy_module_paths():
-    assert bench.SUITES["world"] == "dronesearch.bench:run_world"
-    assert bench.SUITES["train"] == "train.bench:run"
+def test_suites_are_the_suite_functions():
+    from dronesearch.bench import train_suite, world_suite
+
+    assert {"world": world_suite.run, "train": train_suite.run} == bench.SUITES
 
 
 @pytest.mark.parametrize("bad", [["--worlds", "1,x"], ["--worlds", "0"], ["--seconds", "0"]])

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from envs.camera import CoverageStencil, Sector, cell_centres
-from envs.config import WorldConfig
-from envs.core import BatchedSearchWorld
+from dronesearch.envs.camera import CoverageStencil, Sector, cell_centres
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import BatchedSearchWorld
 
 NORTH, EAST, SOUTH, WEST, YAW_LEFT, YAW_RIGHT = range(6)
 QUIET = {

@@ -10,8 +10,8 @@ import textwrap
 import numpy as np
 import pytest
 
-from envs.config import WorldConfig
-from envs.core import BatchedSearchWorld
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import BatchedSearchWorld
 
 NORTH, EAST, SOUTH, WEST, YAW_LEFT, YAW_RIGHT = range(6)
 QUIET = {
@@ -168,8 +168,8 @@ ROLLOUT = textwrap.dedent(
     """
     import hashlib, sys
     import numpy as np
-    from envs.config import WorldConfig
-    from envs.core import BatchedSearchWorld
+    from dronesearch.envs.config import WorldConfig
+    from dronesearch.envs.core import BatchedSearchWorld
     cfg = WorldConfig(observation={"features": ["paper", "time", "coverage"]})
     w = BatchedSearchWorld(cfg, 4, seed=int(sys.argv[1]))
     acts = np.random.default_rng(0).integers(0, 6, size=(1000, 4, 3))

@@ -6,11 +6,11 @@ import re
 
 import pytest
 
-from envs.config import WorldConfig
-from envs.core import ACTION_NAMES
-from envs.observation import observation_layout
-from envs.pettingzoo_env import DroneSearchParallelEnv
-from envs.single_drone import SingleDroneEnv
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import ACTION_NAMES
+from dronesearch.envs.drone_search_v0 import DroneSearchParallelEnv
+from dronesearch.envs.observation import observation_layout
+from dronesearch.envs.single_drone import SingleDroneEnv
 
 SECTIONS = [
     "## Description",

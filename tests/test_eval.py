@@ -14,17 +14,17 @@ import yaml
 from PIL import Image
 from stable_baselines3 import A2C
 
-from agents.baselines import baseline_team
-from agents.config import BaselinesConfig
-from agents.team import LearnedTeam
-from dronesearch.cli import run_command
-from dronesearch.config import load_config
-from dronesearch.errors import UserError
-from envs.config import WorldConfig
-from envs.core import EPISODE_KEYS, BatchedSearchWorld
-from envs.vec_env import LockstepWorld
-from eval.episodes import play_episodes
-from eval.evaluate import evaluate_config, evaluate_run
+from dronesearch.agents.baselines import baseline_team
+from dronesearch.agents.config import BaselinesConfig
+from dronesearch.agents.team import LearnedTeam
+from dronesearch.cli.main import run_command
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import EPISODE_KEYS, BatchedSearchWorld
+from dronesearch.envs.vec_env import LockstepWorld
+from dronesearch.eval.episodes import play_episodes
+from dronesearch.eval.evaluate import evaluate_config, evaluate_run
+from dronesearch.experiment.config import load_config
+from dronesearch.experiment.errors import UserError
 
 ROOT = Path(__file__).resolve().parents[1]
 SMOKE = ROOT / "configs" / "smoke.yaml"
@@ -193,17 +193,12 @@ def test_bad_run_folders(tmp_path):
 
 
 def test_cli_exit_status_and_messages(smoke_run, capsys):
-    assert (
-        run_command("eval.cli", ["--config", str(SMOKE), "--policies", "bogus"], "dronesearch eval")
-        == 2
-    )
+    assert run_command("eval", ["--config", str(SMOKE), "--policies", "bogus"]) == 2
     assert "unknown policy 'bogus'" in capsys.readouterr().err
-    assert (
-        run_command("eval.cli", [str(smoke_run), "--config", str(SMOKE)], "dronesearch eval") == 2
-    )
+    assert run_command("eval", [str(smoke_run), "--config", str(SMOKE)]) == 2
     assert "not both" in capsys.readouterr().err
     with pytest.raises(SystemExit) as exc:  # argparse: usage error, status 2
-        run_command("eval.cli", ["--config", str(SMOKE), "--episodes", "0"], "dronesearch eval")
+        run_command("eval", ["--config", str(SMOKE), "--episodes", "0"])
     assert exc.value.code == 2 and "at least 1" in capsys.readouterr().err
 
 
@@ -213,6 +208,7 @@ def test_cli_subprocess_good_and_bad(smoke_run, tmp_path):
         [
             sys.executable,
             "-m",
+            "dronesearch",
             "eval",
             str(smoke_run),
             "--episodes",

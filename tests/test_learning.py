@@ -14,11 +14,11 @@ from __future__ import annotations
 
 import torch as th
 
-from agents.baselines import baseline_team
-from agents.config import BaselinesConfig, LearnerConfig
-from agents.coordinator import Coordinator
-from envs.config import WorldConfig
-from eval.episodes import play_episodes
+from dronesearch.agents.baselines import baseline_team
+from dronesearch.agents.config import BaselinesConfig, LearnerConfig
+from dronesearch.agents.coordinator import Coordinator
+from dronesearch.envs.config import WorldConfig
+from dronesearch.eval.episodes import play_episodes
 
 WORLD = WorldConfig(area_width_m=15, area_height_m=15, max_steps=60, n_drones=1, n_targets=1)
 LEARNER = LearnerConfig(

@@ -11,12 +11,12 @@ from stable_baselines3 import A2C, PPO
 from stable_baselines3.common.logger import Logger
 from stable_baselines3.common.save_util import load_from_zip_file
 
-from agents.config import LearnerConfig
-from agents.factory import make_model
-from agents.masked import MaskedA2C, MaskedRolloutBuffer, NonFiniteError
-from envs.config import WorldConfig
-from envs.core import BatchedSearchWorld
-from envs.vec_env import LockstepWorld
+from dronesearch.agents.config import LearnerConfig
+from dronesearch.agents.factory import make_model
+from dronesearch.agents.masked import MaskedA2C, MaskedRolloutBuffer, NonFiniteError
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import BatchedSearchWorld
+from dronesearch.envs.vec_env import LockstepWorld
 
 WORLD = WorldConfig(area_width_m=15, area_height_m=15, max_steps=30, n_drones=1, n_targets=1)
 N_STEPS = 6

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import envs.observation as observation
-from envs.config import WorldConfig
-from envs.core import BatchedSearchWorld
-from envs.observation import build_observations, feature_index, observation_layout
+import dronesearch.envs.observation as observation
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import BatchedSearchWorld
+from dronesearch.envs.observation import build_observations, feature_index, observation_layout
 
 
 def doc_table() -> list[tuple[int, str, float, float]]:

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test
 
-from envs.config import WorldConfig
-from envs.pettingzoo_env import DroneSearchParallelEnv, env, parallel_env
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.drone_search_v0 import DroneSearchParallelEnv, env, parallel_env
 
 # Short episodes so that 1000 steps cross many resets.
 SHORT = {"max_steps": 40, "area_width_m": 20.0, "area_height_m": 15.0}

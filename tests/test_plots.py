@@ -12,12 +12,12 @@ import pytest
 import yaml
 from PIL import Image
 
-from agents.baselines import baseline_team
-from dronesearch.cli import run_command
-from dronesearch.config import load_config
-from eval.episodes import play_episodes
-from eval.plot_cli import read_returns
-from eval.plots import plot_training, smooth
+from dronesearch.agents.baselines import baseline_team
+from dronesearch.cli.main import run_command
+from dronesearch.cli.plot import read_returns
+from dronesearch.eval.episodes import play_episodes
+from dronesearch.eval.plots import plot_training, smooth
+from dronesearch.experiment.config import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 SMOKE = ROOT / "configs" / "smoke.yaml"
@@ -48,7 +48,7 @@ def test_render_writes_the_same_episode_eval_plays(tmp_path, capsys):
         "3",
         "--coverage",
     ]
-    assert run_command("eval.render_cli", args, "dronesearch render") == 0
+    assert run_command("render", args) == 0
     frames = iio.imread(out, index=None)
     cfg = load_config(SMOKE)
     ref = play_episodes(
@@ -70,7 +70,7 @@ def test_render_writes_the_same_episode_eval_plays(tmp_path, capsys):
 def test_render_mp4(tmp_path):
     out = tmp_path / "random.mp4"
     args = ["--config", str(SMOKE), "--policy", "random", "--out", str(out), "--max-steps", "5"]
-    assert run_command("eval.render_cli", args, "dronesearch render") == 0
+    assert run_command("render", args) == 0
     frames = iio.imread(out, plugin="FFMPEG")
     assert 2 <= frames.shape[0] <= 6 and frames.shape[-1] == 3
 
@@ -84,9 +84,7 @@ def test_render_mp4(tmp_path):
     ],
 )
 def test_render_bad_input(tmp_path, capsys, args, message):
-    assert (
-        run_command("eval.render_cli", ["--config", str(SMOKE), *args], "dronesearch render") == 2
-    )
+    assert run_command("render", ["--config", str(SMOKE), *args]) == 2
     assert message in capsys.readouterr().err
 
 
@@ -98,25 +96,25 @@ def test_plot_writes_a_training_curve(tmp_path):
     ]
     out = tmp_path / "curve.png"
     args = [*map(str, runs), "--out", str(out), "--window", "5"]
-    assert run_command("eval.plot_cli", args, "dronesearch plot") == 0
+    assert run_command("plot", args) == 0
     with Image.open(out) as im:
         assert im.format == "PNG" and im.size[0] > 400 and im.size[1] > 250
         pixels = np.asarray(im.convert("RGB"))
     assert pixels.std() > 10  # something was drawn
-    assert run_command("eval.plot_cli", [str(runs[0])], "dronesearch plot") == 0
+    assert run_command("plot", [str(runs[0])]) == 0
     assert (runs[0] / "training.png").is_file()
 
 
 def test_plot_bad_input(tmp_path, capsys):
     empty = tmp_path / "empty"
     empty.mkdir()
-    assert run_command("eval.plot_cli", [str(empty)], "dronesearch plot") == 2
+    assert run_command("plot", [str(empty)]) == 2
     assert "not a run folder" in capsys.readouterr().err
     run = fake_run(tmp_path / "run", [])
-    assert run_command("eval.plot_cli", [str(run)], "dronesearch plot") == 2
+    assert run_command("plot", [str(run)]) == 2
     assert "no finished training episodes" in capsys.readouterr().err
     (run / "metrics.jsonl").write_text("{not json\n")
-    assert run_command("eval.plot_cli", [str(run)], "dronesearch plot") == 2
+    assert run_command("plot", [str(run)]) == 2
     assert "metrics.jsonl:1" in capsys.readouterr().err
 
 

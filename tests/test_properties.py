@@ -6,8 +6,8 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from envs.config import WorldConfig
-from envs.core import N_ACTIONS, BatchedSearchWorld
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import N_ACTIONS, BatchedSearchWorld
 
 B, N = 3, 2
 CFG = WorldConfig(

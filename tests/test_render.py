@@ -12,10 +12,10 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
-from envs import render
-from envs.config import WorldConfig
-from envs.core import BatchedSearchWorld
-from envs.render import render_world, status_line, write_episode_video, write_video
+from dronesearch.envs import render
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import BatchedSearchWorld
+from dronesearch.envs.render import render_world, status_line, write_episode_video, write_video
 
 ROOT = Path(__file__).resolve().parents[1]
 S = 10.0  # px per metre in these tests

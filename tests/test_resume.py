@@ -7,10 +7,8 @@ iteration, so the stop point is deterministic) and resumed must write the same
 
 from __future__ import annotations
 
-import importlib
 import os
 import signal
-import types
 from pathlib import Path
 from typing import Any
 
@@ -19,12 +17,12 @@ import torch
 import yaml
 from stable_baselines3 import A2C
 
-from dronesearch.config import load_config
-from dronesearch.errors import UserError
-from train import checkpoint as ckpt
-from train import run as run_mod
-from train.errors import TrainingInterruptedError
-from train.metrics import read_metrics
+from dronesearch.agents.coordinator import Coordinator
+from dronesearch.experiment import checkpoint as ckpt
+from dronesearch.experiment.config import load_config
+from dronesearch.experiment.errors import TrainingInterruptedError, UserError
+from dronesearch.train import run as run_mod
+from dronesearch.train.metrics import read_metrics
 
 SMOKE = Path(__file__).resolve().parent.parent / "configs" / "smoke.yaml"
 SETS = ["train.total_steps=640", "train.tensorboard=false", "train.final_eval_episodes=4"]
@@ -43,12 +41,11 @@ def _params(models_dir: Path) -> dict[str, torch.Tensor]:
     return out
 
 
-def _interrupt_after(monkeypatch: pytest.MonkeyPatch, iterations: int, crash: bool = False) -> None:
-    """Make the coordinator send SIGINT to this process (or raise, with ``crash``) after its
+def _interrupt_after(iterations: int, crash: bool = False) -> type[Coordinator]:
+    """A coordinator that sends SIGINT to this process (or raises, with ``crash``) after its
     ``iterations``-th update."""
-    real = importlib.import_module("agents.coordinator")
 
-    class Interrupting(real.Coordinator):  # type: ignore[name-defined]
+    class Interrupting(Coordinator):
         calls = 0
 
         def train_iteration(self) -> Any:
@@ -60,8 +57,7 @@ def _interrupt_after(monkeypatch: pytest.MonkeyPatch, iterations: int, crash: bo
                 os.kill(os.getpid(), signal.SIGINT)
             return res
 
-    mod = types.SimpleNamespace(Coordinator=Interrupting, NonFiniteError=real.NonFiniteError)
-    monkeypatch.setattr(run_mod, "_coordinator_module", lambda: mod)
+    return Interrupting
 
 
 @pytest.fixture(scope="module")
@@ -85,13 +81,14 @@ def test_interrupt_then_resume_equals_uninterrupted(
     reference: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     run_dir = tmp_path / "run"
-    _interrupt_after(monkeypatch, 9)  # 9 x 32 = 288 world-steps: past the checkpoint at 224
+    interrupting = _interrupt_after(9)  # 9 x 32 = 288 world-steps: past the checkpoint at 224
     with pytest.raises(TrainingInterruptedError, match="--resume") as info:
-        run_mod.train_run(load_config(SMOKE, SETS), run_dir=run_dir, progress=False)
+        run_mod.train_run(
+            load_config(SMOKE, SETS), run_dir=run_dir, progress=False, coordinator=interrupting
+        )
     assert info.value.saved and info.value.checkpoint is not None
     assert info.value.checkpoint.name == "ckpt_000000000288.pkl"
     assert not (run_dir / "summary.json").exists()
-    monkeypatch.undo()
 
     run_mod.resume_run(run_dir, progress=False)
     assert _strip(run_dir / "metrics.jsonl") == _strip(reference / "metrics.jsonl")
@@ -109,10 +106,11 @@ def test_resume_from_periodic_checkpoint_after_a_crash(
 ) -> None:
     """A crash (not Ctrl-C) after the checkpoint at 224: later metrics are cut back, redone."""
     run_dir = tmp_path / "run"
-    _interrupt_after(monkeypatch, 9, crash=True)
+    interrupting = _interrupt_after(9, crash=True)
     with pytest.raises(RuntimeError, match="simulated crash"):
-        run_mod.train_run(load_config(SMOKE, SETS), run_dir=run_dir, progress=False)
-    monkeypatch.undo()
+        run_mod.train_run(
+            load_config(SMOKE, SETS), run_dir=run_dir, progress=False, coordinator=interrupting
+        )
     latest, state = ckpt.load_latest(run_dir / "checkpoints")
     assert latest.name == "ckpt_000000000224.pkl"
     assert len(read_metrics(run_dir / "metrics.jsonl")) > state["loop"]["metrics_lines"]
@@ -141,10 +139,11 @@ def test_tensorboard_after_crash_and_resume_has_no_duplicates(
 
     run_dir = tmp_path / "run"
     sets = [s for s in SETS if not s.startswith("train.tensorboard")]
-    _interrupt_after(monkeypatch, 9, crash=True)
+    interrupting = _interrupt_after(9, crash=True)
     with pytest.raises(RuntimeError, match="simulated crash"):
-        run_mod.train_run(load_config(SMOKE, sets), run_dir=run_dir, progress=False)
-    monkeypatch.undo()
+        run_mod.train_run(
+            load_config(SMOKE, sets), run_dir=run_dir, progress=False, coordinator=interrupting
+        )
     run_mod.resume_run(run_dir, progress=False)
     acc = EventAccumulator(str(run_dir / "tb"))
     acc.Reload()

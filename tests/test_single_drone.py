@@ -11,8 +11,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
-import envs  # noqa: F401  (registers DroneSearch-v0)
-from envs.single_drone import SingleDroneEnv
+import dronesearch.envs  # noqa: F401  (registers DroneSearch-v0)
+from dronesearch.envs.single_drone import SingleDroneEnv
 
 SHORT = {"max_steps": 40, "area_width_m": 20.0, "area_height_m": 15.0}
 

@@ -10,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from dronesearch.config import load_config
-from eval.evaluate import evaluate_run
-from train.run import train_run
+from dronesearch.eval.evaluate import evaluate_run
+from dronesearch.experiment.config import load_config
+from dronesearch.train.run import train_run
 
 FAST = Path(__file__).resolve().parent.parent / "configs" / "fast.yaml"
 

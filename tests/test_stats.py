@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from eval.stats import (
+from dronesearch.eval.stats import (
     compare,
     json_safe,
     mean_ci,

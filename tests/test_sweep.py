@@ -18,11 +18,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dronesearch import cli
-from dronesearch.errors import ConfigError, UserError
-from train.backends import LocalBackend, SerialBackend, make_backend
-from train.sweep import ERROR_FILE, RESULT_FILE, TRIALS_DIR, TrialTask, run_sweep
-from train.sweep_spec import load_sweep
+from dronesearch.cli import main as cli
+from dronesearch.experiment.errors import ConfigError, UserError
+from dronesearch.sweeps.backends import LocalBackend, SerialBackend, make_backend
+from dronesearch.sweeps.spec import load_sweep
+from dronesearch.sweeps.sweep import ERROR_FILE, RESULT_FILE, TRIALS_DIR, TrialTask, run_sweep
 
 SMOKE = Path(__file__).resolve().parent.parent / "configs" / "smoke.yaml"
 LOG = "executions.log"

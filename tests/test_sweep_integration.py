@@ -15,12 +15,12 @@ from pathlib import Path
 
 import pytest
 
-import train.run
-from dronesearch import cli
-from train.backends import RayBackend, SerialBackend
-from train.sweep import FINAL_FRACTION, RUN_DIR, TRIALS_DIR, read_metrics, run_sweep
-from train.sweep_report import return_metric
-from train.sweep_spec import load_sweep
+import dronesearch.train.run
+from dronesearch.cli import main as cli
+from dronesearch.sweeps.backends import RayBackend, SerialBackend
+from dronesearch.sweeps.report import return_metric
+from dronesearch.sweeps.spec import load_sweep
+from dronesearch.sweeps.sweep import FINAL_FRACTION, RUN_DIR, TRIALS_DIR, read_metrics, run_sweep
 
 SMOKE = Path(__file__).resolve().parent.parent / "configs" / "smoke.yaml"
 IDS = ["n_drones=2__seed=0", "n_drones=2__seed=1", "n_drones=3__seed=0", "n_drones=3__seed=1"]
@@ -100,17 +100,17 @@ def test_ray_sweep_matches_a_serial_rerun(tmp_path):
 def test_interrupted_trial_resumes_from_its_checkpoint(tmp_path, monkeypatch):
     sweep = load_sweep(tiny_sweep(tmp_path, eval_block="eval:\n  enabled: false\n"))
     only = {"only": lambda t: t == IDS[0], "log": lambda _: None}
-    real_save = train.run.ckpt.save_checkpoint
+    real_save = dronesearch.train.run.ckpt.save_checkpoint
 
     def save_then_crash(*args, **kwargs):
         real_save(*args, **kwargs)
         raise RuntimeError("power cut after the first checkpoint")
 
-    monkeypatch.setattr(train.run.ckpt, "save_checkpoint", save_then_crash)
+    monkeypatch.setattr(dronesearch.train.run.ckpt, "save_checkpoint", save_then_crash)
     first = run_sweep(sweep, tmp_path / "out", SerialBackend(), **only)
     assert first.failed == [IDS[0]]
     assert "power cut" in first.results[IDS[0]]["error"]
-    monkeypatch.setattr(train.run.ckpt, "save_checkpoint", real_save)
+    monkeypatch.setattr(dronesearch.train.run.ckpt, "save_checkpoint", real_save)
     second = run_sweep(sweep, tmp_path / "out", SerialBackend(), **only)
     assert second.failed == [] and second.ran == [IDS[0]]
     run = tmp_path / "out" / "tiny" / TRIALS_DIR / IDS[0] / RUN_DIR

@@ -7,11 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from agents.team import MixedTeam
-from dronesearch.config import load_config
-from dronesearch.errors import ConfigError
-from eval.evaluate import evaluate_run, load_learned
-from train.run import train_run
+from dronesearch.agents.team import MixedTeam
+from dronesearch.eval.evaluate import evaluate_run, load_learned
+from dronesearch.experiment.config import load_config
+from dronesearch.experiment.errors import ConfigError
+from dronesearch.train.run import train_run
 
 SMOKE = Path(__file__).resolve().parent.parent / "configs" / "smoke.yaml"
 

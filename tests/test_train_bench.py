@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from dronesearch.bench import DEFAULT_WORLDS, BenchOptions
-from train import bench
+from dronesearch.bench import train_suite as bench
+from dronesearch.bench.harness import DEFAULT_WORLDS, BenchOptions
 
 ROOT = Path(__file__).resolve().parent.parent
 QUICK = BenchOptions(seconds=0.02, repeat=1, worlds=(1, 2))

@@ -16,8 +16,8 @@ import yaml
 from stable_baselines3 import A2C
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
-from dronesearch.config import load_config
-from train.metrics import read_metrics
+from dronesearch.experiment.config import load_config
+from dronesearch.train.metrics import read_metrics
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE = ROOT / "configs" / "smoke.yaml"
@@ -143,12 +143,12 @@ def test_bad_input_exits_2_without_traceback(
     assert not (tmp_path / "runs").exists()
 
 
-def test_python_m_train_works(tmp_path: Path) -> None:
+def test_python_m_dronesearch_train_works(tmp_path: Path) -> None:
     proc = subprocess.run(
-        [sys.executable, "-m", "train", "--help"],
+        [sys.executable, "-m", "dronesearch", "train", "--help"],
         capture_output=True,
         text=True,
-        cwd=ROOT,
+        cwd=tmp_path,
         timeout=60,
     )
     assert proc.returncode == 0 and "--resume" in proc.stdout

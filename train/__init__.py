@@ -1,0 +1,1 @@
+"""Training runs: the loop around the coordinator, metrics, TensorBoard and the summary."""

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from envs.results import EPISODE_KEYS
+from dronesearch.envs.results import EPISODE_KEYS
 
 METRIC_KEYS = EPISODE_KEYS
 """Episode statistics copied into each metrics line (those the coordinator reports)."""

@@ -16,12 +16,11 @@ previous checkpoint).
 
 from __future__ import annotations
 
-import importlib
 import signal
 import sys
 import time
 from collections import deque
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -31,13 +30,15 @@ from typing import Any
 import torch
 from tqdm import tqdm
 
-from agents.baselines import make_teammates
-from dronesearch.config import ExperimentConfig
-from train import checkpoint as ckpt
-from train import rundir
-from train.errors import TrainingDivergedError, TrainingInterruptedError
-from train.metrics import METRIC_KEYS, MetricsLog, TeamBoard
-from train.summary import quick_eval
+from dronesearch.agents.baselines import make_teammates
+from dronesearch.agents.coordinator import Coordinator
+from dronesearch.agents.masked import NonFiniteError
+from dronesearch.experiment import checkpoint as ckpt
+from dronesearch.experiment import rundir
+from dronesearch.experiment.config import ExperimentConfig
+from dronesearch.experiment.errors import TrainingDivergedError, TrainingInterruptedError
+from dronesearch.train.metrics import METRIC_KEYS, MetricsLog, TeamBoard
+from dronesearch.train.summary import quick_eval
 
 
 @dataclass
@@ -63,9 +64,9 @@ _clock = time.perf_counter
 """The trainer's clock (tests substitute a fake one to test time budgets exactly)."""
 
 
-def _coordinator_module() -> Any:
-    """``agents.coordinator``, looked up at call time (tests substitute a fake)."""
-    return importlib.import_module("agents.coordinator")
+CoordinatorFactory = Callable[..., Coordinator]
+"""Builds the coordinator: ``Coordinator`` itself, or anything called with its arguments
+that gives an object with its interface (tests pass a fake; a subclass changes behaviour)."""
 
 
 def train_run(
@@ -75,6 +76,7 @@ def train_run(
     run_dir: Path | None = None,
     progress: bool = True,
     command: list[str] | None = None,
+    coordinator: CoordinatorFactory = Coordinator,
 ) -> Path:
     """Train a team from ``cfg`` in a new run folder (under ``out`` or exactly ``run_dir``).
 
@@ -89,18 +91,23 @@ def train_run(
     rundir.write_meta(run_dir, cfg)
     if progress:
         tqdm.write(f"run folder: {run_dir}", file=sys.stderr)
-    _Trainer(cfg, run_dir, progress).run(None)
+    _Trainer(cfg, run_dir, progress, coordinator).run(None)
     return run_dir
 
 
-def resume_run(run_dir: Path, progress: bool = True, command: list[str] | None = None) -> Path:
+def resume_run(
+    run_dir: Path,
+    progress: bool = True,
+    command: list[str] | None = None,
+    coordinator: CoordinatorFactory = Coordinator,
+) -> Path:
     """Continue the run in ``run_dir`` from its newest checkpoint, with its own config."""
     cfg, path, state = rundir.check_resumable(run_dir)
     rundir.append_command(run_dir, command if command is not None else ["(resume from Python)"])
     rundir.note_resume(run_dir)
     if progress:
         tqdm.write(f"resuming {run_dir} from {path.name}", file=sys.stderr)
-    _Trainer(cfg, run_dir, progress).run(state)
+    _Trainer(cfg, run_dir, progress, coordinator).run(state)
     return run_dir
 
 
@@ -128,8 +135,15 @@ def _sigint_flag() -> Iterator[list[bool]]:
 class _Trainer:
     """One start or resume of a run: builds the coordinator and drives it to the budget."""
 
-    def __init__(self, cfg: ExperimentConfig, run_dir: Path, progress: bool) -> None:
+    def __init__(
+        self,
+        cfg: ExperimentConfig,
+        run_dir: Path,
+        progress: bool,
+        coordinator: CoordinatorFactory,
+    ) -> None:
         self.cfg, self.run_dir, self.progress = cfg, run_dir, progress
+        self.make_coordinator = coordinator
         self.tc = cfg.train
         self.loop = LoopState()
         self.last_ckpt: Path | None = None
@@ -137,12 +151,11 @@ class _Trainer:
 
     def run(self, state: dict[str, Any] | None) -> None:
         torch.set_num_threads(self.tc.torch_threads)
-        cmod = _coordinator_module()
         tb = self.run_dir / rundir.TB
         teammates = make_teammates(
             self.tc.teammates, self.cfg.world, self.cfg.baselines, self.cfg.seed
         )
-        coord = cmod.Coordinator(
+        coord = self.make_coordinator(
             self.cfg.world, self.cfg.learner, n_worlds=self.tc.n_worlds, seed=self.cfg.seed,
             teammates=teammates or None,
             tensorboard_dir=str(tb) if self.tc.tensorboard else None,
@@ -165,11 +178,11 @@ class _Trainer:
             # (not with a shared model, whose SB3 step axis counts N x world-steps).
             purge = state is not None and self.cfg.learner.sharing == "independent"
             board = TeamBoard(
-                tb, getattr(coord, "summary_writer", None),
+                tb, coord.summary_writer,
                 purge_step=coord.world_steps + 1 if purge else None,
             )  # fmt: skip
         try:
-            self._loop(cmod, metrics, board)
+            self._loop(metrics, board)
             try:
                 self._finish()
             except KeyboardInterrupt:  # the budget's checkpoint is written: resume finishes
@@ -178,11 +191,10 @@ class _Trainer:
             metrics.close()
             if board is not None:
                 board.close()
-            if hasattr(coord, "close"):
-                coord.close()
+            coord.close()
 
     # ------------------------------------------------------------------------ the loop
-    def _loop(self, cmod: Any, metrics: MetricsLog, board: TeamBoard | None) -> None:
+    def _loop(self, metrics: MetricsLog, board: TeamBoard | None) -> None:
         coord, tc, loop = self.coord, self.tc, self.loop
         every = tc.checkpoint_every_steps
         next_ckpt = (coord.world_steps // every + 1) * every
@@ -196,7 +208,7 @@ class _Trainer:
                     it0 = _clock()
                     try:
                         res = coord.train_iteration()
-                    except cmod.NonFiniteError as exc:
+                    except NonFiniteError as exc:
                         self._diverged(exc)
                     now = _clock()
                     loop.elapsed_s = base + now - t0
@@ -239,18 +251,16 @@ class _Trainer:
 
     def _record(self, ep: dict[str, Any]) -> dict[str, Any]:
         """One ``metrics.jsonl`` line for a finished episode."""
-        tick = int(ep.get("tick", self.coord.ticks))
+        tick = int(ep["tick"])
         record: dict[str, Any] = {
             "episode": self.loop.episodes,
             "tick": tick,
             "world_steps": tick * self.tc.n_worlds,
             "wall_time_s": round(self.loop.elapsed_s, 3),
+            "world": int(ep["world"]),
         }
-        if "world" in ep:
-            record["world"] = int(ep["world"])
-        record.update({k: ep[k] for k in METRIC_KEYS if k in ep})
-        if "drone_returns" in ep:
-            record["drone_returns"] = [round(float(r), 6) for r in ep["drone_returns"]]
+        record.update({k: ep[k] for k in METRIC_KEYS})
+        record["drone_returns"] = [round(float(r), 6) for r in ep["drone_returns"]]
         self.loop.episodes += 1
         self.returns.append(float(ep["team_return"]))
         return record
@@ -310,7 +320,7 @@ class _Trainer:
         value = {"world-step": self.coord.world_steps, "episode": self.loop.episodes}.get(
             unit, int(self.loop.elapsed_s)
         )
-        bar.update(min(value, bar.total) - bar.n)
+        bar.update(min(value, int(bar.total or 0)) - int(bar.n))
         recent = list(self.returns)[-20:]
         ret = f"{sum(recent) / len(recent):.1f}" if recent else "-"
         bar.set_postfix_str(f"return {ret}, {rate:,.0f} world-steps/s", refresh=False)

@@ -17,7 +17,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from dronesearch.errors import UserError
+from dronesearch.experiment.errors import UserError
 
 FORMAT = 1
 """Version of the checkpoint layout; bump when the stored keys change."""

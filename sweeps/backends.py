@@ -25,7 +25,7 @@ from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from typing import Any, Protocol, TypeVar
 
-from dronesearch.errors import UserError
+from dronesearch.experiment.errors import UserError
 
 T = TypeVar("T")
 BACKENDS = ("local", "ray", "serial")

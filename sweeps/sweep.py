@@ -32,10 +32,10 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from dronesearch.config import ExperimentConfig, diff_key_paths
-from dronesearch.errors import UserError
-from train.backends import Backend
-from train.sweep_spec import Sweep
+from dronesearch.experiment.config import ExperimentConfig, diff_key_paths
+from dronesearch.experiment.errors import UserError
+from dronesearch.sweeps.backends import Backend
+from dronesearch.sweeps.spec import Sweep
 
 TRIALS_DIR = "trials"
 RUN_DIR = "run"
@@ -119,7 +119,7 @@ def run_sweep(
     log: Callable[[str], None] = print,
 ) -> SweepOutcome:
     """Run the trials of ``sweep`` not yet done into ``out/<name>`` and write the summary."""
-    from train.sweep_report import write_report  # lazy import: matplotlib is slow to import
+    from dronesearch.sweeps.report import write_report  # lazy import: matplotlib is slow to import
 
     sweep_dir = Path(out) / sweep.spec.name
     tasks = [t for t in tasks_for(sweep, sweep_dir) if only is None or only(t.trial_id)]
@@ -219,7 +219,7 @@ def record_failure(
 
 def train_and_evaluate(task: TrialTask) -> dict[str, Any]:
     """The real trial: train (or resume, or reuse a finished run), then evaluate."""
-    from train.run import resume_run, train_run  # lazy import: heavy imports, worker only
+    from dronesearch.train.run import resume_run, train_run  # lazy import: heavy imports, worker only
 
     cfg = ExperimentConfig.model_validate(task.config)
     run_dir = task.trial_dir / RUN_DIR
@@ -239,7 +239,7 @@ def train_and_evaluate(task: TrialTask) -> dict[str, Any]:
         train_run(cfg, run_dir=run_dir, progress=False, command=task.command)
     metrics: dict[str, Any] = {"run_dir": str(run_dir), **training_summary(run_dir)}
     if task.eval.get("enabled", True):
-        from eval.evaluate import evaluate_run
+        from dronesearch.eval.evaluate import evaluate_run
 
         summary = evaluate_run(
             run_dir,
@@ -277,7 +277,7 @@ def run_status(run_dir: Path) -> str | None:
 
 def has_checkpoint(run_dir: Path) -> bool:
     """The run left at least one checkpoint to resume from."""
-    from train.checkpoint import list_checkpoints
+    from dronesearch.experiment.checkpoint import list_checkpoints
 
     return bool(list_checkpoints(run_dir / "checkpoints"))
 

@@ -8,9 +8,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from dronesearch.config import add_set_argument, load_config
-from dronesearch.errors import UserError
-from eval.evaluate import POLICIES, evaluate_config, evaluate_run, format_table
+from dronesearch.eval.evaluate import POLICIES, evaluate_config, evaluate_run, format_table
+from dronesearch.experiment.config import add_set_argument, load_config
+from dronesearch.experiment.errors import UserError
 
 DESCRIPTION = """\
 Evaluate a run's learned team (RUN_DIR, reading RUN/config.yaml and RUN/models) or, with

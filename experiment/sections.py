@@ -1,4 +1,8 @@
-"""Typed configuration of a training run (how long, how many worlds, checkpoints)."""
+"""The experiment's own config sections: how a run trains and how it is evaluated.
+
+They live in the experiment layer (not in ``train``/``eval``) because the composed
+``ExperimentConfig`` below the commands needs them.
+"""
 
 from __future__ import annotations
 
@@ -42,3 +46,24 @@ class TrainConfig(BaseModel):
         if self.total_episodes is None and self.total_steps is None and self.time_budget_s is None:
             raise ValueError("set at least one of total_episodes, total_steps, time_budget_s")
         return self
+
+
+PolicyName = Literal["learned", "random", "wall_avoiding", "sweep"]
+
+
+class EvalConfig(BaseModel):
+    """How ``dronesearch eval`` plays its paired episodes."""
+
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+    episodes: int = Field(500, ge=1)
+    """Episodes per policy (the paper: 500)."""
+    n_worlds: int = Field(100, ge=1)
+    """Episodes played at once in one batched world."""
+    deterministic: bool = True
+    """Learned policies act greedily by default (see README for why)."""
+    seed: int = 12345
+    """Seed of the evaluation episodes (separate from the training seed)."""
+    policies: list[PolicyName] = Field(
+        default_factory=lambda: list[PolicyName](["learned", "random", "wall_avoiding", "sweep"])
+    )

@@ -32,9 +32,9 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from dronesearch.config import ExperimentConfig, read_yaml, validate_config
-from dronesearch.errors import ConfigError
-from eval.config import PolicyName
+from dronesearch.experiment.config import ExperimentConfig, read_yaml, validate_config
+from dronesearch.experiment.errors import ConfigError
+from dronesearch.experiment.sections import PolicyName
 
 _KEY = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*$")
 _RESERVED = {

@@ -25,11 +25,10 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from agents.config import BaselinesConfig, LearnerConfig
-from dronesearch.errors import ConfigError
-from envs.config import WorldConfig
-from eval.config import EvalConfig
-from train.config import TrainConfig
+from dronesearch.agents.config import BaselinesConfig, LearnerConfig
+from dronesearch.envs.config import WorldConfig
+from dronesearch.experiment.errors import ConfigError
+from dronesearch.experiment.sections import EvalConfig, TrainConfig
 
 
 class ExperimentConfig(BaseModel):

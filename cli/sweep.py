@@ -12,9 +12,9 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from train.backends import BACKENDS, make_backend
-from train.sweep import tasks_for, trial_state
-from train.sweep_spec import Sweep, load_sweep
+from dronesearch.sweeps.backends import BACKENDS, make_backend
+from dronesearch.sweeps.spec import Sweep, load_sweep
+from dronesearch.sweeps.sweep import tasks_for, trial_state
 
 EPILOG = """\
 A sweep file names a base config, a grid of key paths and values (cartesian product),
@@ -95,7 +95,7 @@ def main(argv: list[str], prog: str = "dronesearch sweep") -> int:
     backend = make_backend(
         args.backend, workers=args.workers, address=args.address, cpus_per_trial=args.cpus_per_trial
     )
-    from train.sweep import run_sweep
+    from dronesearch.sweeps.sweep import run_sweep
 
     try:
         outcome = run_sweep(sweep, args.out, backend, only=only)

@@ -28,10 +28,15 @@ from collections.abc import Callable
 from typing import Any
 
 import torch
+from stable_baselines3 import A2C
 
-from agents.config import LearnerConfig
-from dronesearch.bench import DEFAULT_WORLDS, BenchOptions
-from envs.config import WorldConfig
+from dronesearch.agents.config import LearnerConfig
+from dronesearch.agents.coordinator import Coordinator
+from dronesearch.agents.factory import policy_kwargs
+from dronesearch.bench.harness import DEFAULT_WORLDS, BenchOptions
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import BatchedSearchWorld
+from dronesearch.envs.vec_env import LockstepWorld, TeamVecEnv
 
 TRAIN_WORLDS = (1, 16, 64)
 """Parallel worlds measured unless ``--worlds`` says otherwise."""
@@ -61,8 +66,6 @@ def independent_timer(
     world: WorldConfig, learner: LearnerConfig, n_worlds: int, seed: int
 ) -> Timer:
     """Times the coordinator's ``train_iteration`` (rollout + every model's update)."""
-    from agents.coordinator import Coordinator
-
     coord = Coordinator(world, learner, n_worlds=n_worlds, seed=seed)
     coord.train_iteration()  # warm-up: first-call allocations
 
@@ -77,12 +80,6 @@ def independent_timer(
 
 def reference_timer(world: WorldConfig, learner: LearnerConfig, n_worlds: int, seed: int) -> Timer:
     """Times one stock SB3 ``A2C.learn()`` over 3 x B single-drone slots of the same world."""
-    from stable_baselines3 import A2C
-
-    from agents.factory import policy_kwargs
-    from envs.core import BatchedSearchWorld
-    from envs.vec_env import LockstepWorld, TeamVecEnv
-
     joint = LockstepWorld(BatchedSearchWorld(world, n_worlds, seed=seed))
     env = TeamVecEnv(joint.views)
     model = A2C(

@@ -29,9 +29,9 @@ from typing import Any
 import yaml
 
 import dronesearch
-from dronesearch.config import ExperimentConfig, diff_key_paths, validate_config
-from dronesearch.errors import ConfigError, UserError
-from train import checkpoint as ckpt
+from dronesearch.experiment import checkpoint as ckpt
+from dronesearch.experiment.config import ExperimentConfig, diff_key_paths, validate_config
+from dronesearch.experiment.errors import ConfigError, UserError
 
 CONFIG = "config.yaml"
 COMMAND = "command.txt"

@@ -15,9 +15,8 @@ import json
 import sys
 from pathlib import Path
 
-from dronesearch.config import add_set_argument
-from dronesearch.errors import UserError
-from train.errors import TrainingInterruptedError
+from dronesearch.experiment.config import add_set_argument
+from dronesearch.experiment.errors import TrainingInterruptedError, UserError
 
 
 def build_parser(prog: str) -> argparse.ArgumentParser:
@@ -60,19 +59,19 @@ def main(argv: list[str], prog: str = "dronesearch train") -> int:
                     "--resume continues a run with its own config; it takes no "
                     f"{', '.join(given)}. To train with another config, start a new run."
                 )
-            from train.run import resume_run
+            from dronesearch.train.run import resume_run
 
             run_dir = resume_run(args.resume, progress=not args.no_progress, command=command)
         else:
             if args.config is None:
                 raise UserError("give a CONFIG file (e.g. configs/smoke.yaml) or --resume RUN_DIR")
-            from dronesearch.config import load_config
+            from dronesearch.experiment.config import load_config
 
             overrides = list(args.overrides) + (
                 [f"seed={args.seed}"] if args.seed is not None else []
             )
             cfg = load_config(args.config, overrides)
-            from train.run import train_run
+            from dronesearch.train.run import train_run
 
             run_dir = train_run(
                 cfg, args.out or Path("runs"), progress=not args.no_progress, command=command
@@ -84,7 +83,7 @@ def main(argv: list[str], prog: str = "dronesearch train") -> int:
         print(f"{prog}: interrupted", file=sys.stderr)
         return 130
     summary = json.loads((run_dir / "summary.json").read_text())
-    from train.summary import format_summary
+    from dronesearch.train.summary import format_summary
 
     print(format_summary(summary))
     return 0

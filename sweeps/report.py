@@ -23,8 +23,8 @@ from typing import Any
 
 import numpy as np
 
-from train.sweep import RUN_DIR, TRIALS_DIR, read_metrics
-from train.sweep_spec import Sweep
+from dronesearch.sweeps.sweep import RUN_DIR, TRIALS_DIR, read_metrics
+from dronesearch.sweeps.spec import Sweep
 
 FIXED_COLUMNS = (
     "trial_id",

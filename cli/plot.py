@@ -14,10 +14,10 @@ from pathlib import Path
 
 import numpy as np
 
-from dronesearch.errors import UserError
-from eval.cli import positive_int
-from eval.evaluate import load_run_config
-from eval.plots import plot_training
+from dronesearch.cli.eval import positive_int
+from dronesearch.eval.evaluate import load_run_config
+from dronesearch.eval.plots import plot_training
+from dronesearch.experiment.errors import UserError
 
 
 def read_returns(run_dir: Path) -> np.ndarray:

@@ -1,6 +1,6 @@
 """PettingZoo face of the search world: ``drone_search_v0``, one world, every drone an agent.
 
-| Import             | ``from envs.pettingzoo_env import parallel_env``        |
+| Import             | ``from dronesearch.envs import drone_search_v0``        |
 |--------------------|---------------------------------------------------------|
 | Actions            | Discrete(6)                                             |
 | Parallel API       | Yes (``env()`` gives the AEC form)                      |
@@ -23,9 +23,9 @@ from gymnasium import spaces
 from pettingzoo import AECEnv, ParallelEnv
 from pettingzoo.utils import parallel_to_aec
 
-from envs.config import WorldConfig
-from envs.core import N_ACTIONS, BatchedSearchWorld
-from envs.faces import (
+from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import N_ACTIONS, BatchedSearchWorld
+from dronesearch.envs.faces import (
     RENDER_FPS,
     RENDER_MODES,
     check_action,
@@ -34,7 +34,7 @@ from envs.faces import (
     resolve_world_config,
     team_stats,
 )
-from envs.render import EnvRenderer
+from dronesearch.envs.render import EnvRenderer
 
 
 @fill_shared_docs
@@ -81,7 +81,7 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
 
     ## Arguments
     ```python
-    from envs.pettingzoo_env import parallel_env
+    from dronesearch.envs.drone_search_v0 import parallel_env
     env = parallel_env(config=None, render_mode=None, show_coverage=False, **overrides)
     ```
     * ``config``: an ``envs.config.WorldConfig`` or a dict of its fields (default: paper).

@@ -1,10 +1,20 @@
-"""How a training run can stop early (importable without torch, for the thin CLI)."""
+"""Errors that the CLI reports as a clear message (no traceback), and how a run stops early.
+
+``UserError`` (bad input: a config, a path, a flag) becomes exit status 2. Importable without
+torch, so the thin CLIs can catch them cheaply.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from dronesearch.errors import UserError
+
+class UserError(Exception):
+    """Bad input from the user: a config, a path, a flag. The message says what and how to fix."""
+
+
+class ConfigError(UserError):
+    """A config file or override that does not validate; the message names each key path."""
 
 
 class TrainingInterruptedError(Exception):

@@ -19,8 +19,7 @@ import argparse
 import shlex
 from pathlib import Path
 
-from dronesearch.cli import COMMANDS, run_command
-from dronesearch.errors import UserError
+from dronesearch.experiment.errors import UserError
 
 FAST_CONFIG = Path(__file__).resolve().parents[1] / "configs" / "fast.yaml"
 
@@ -87,6 +86,8 @@ def main(argv: list[str], prog: str = "dronesearch demo") -> int:
 def _run(command: str, argv: list[str]) -> None:
     """Run one subcommand like the CLI does; stop the demo if it fails."""
     print(f"\n$ dronesearch {command} {shlex.join(argv)}", flush=True)
-    status = run_command(COMMANDS[command][0], argv, prog=f"dronesearch {command}")
+    from dronesearch.cli.main import run_command  # the dispatcher imports this module
+
+    status = run_command(command, argv)
     if status != 0:
         raise SystemExit(status)

@@ -13,21 +13,21 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.baselines import baseline_team
-from agents.team import TeamPolicy
-from dronesearch.config import ExperimentConfig, add_set_argument, load_config
-from dronesearch.errors import UserError
-from envs.core import BatchedSearchWorld
-from envs.render import render_world, status_line, write_video
-from eval.cli import positive_int
-from eval.episodes import chunk_seed
-from eval.evaluate import (
+from dronesearch.agents.baselines import baseline_team
+from dronesearch.agents.team import TeamPolicy
+from dronesearch.cli.eval import positive_int
+from dronesearch.envs.core import BatchedSearchWorld
+from dronesearch.envs.render import render_world, status_line, write_video
+from dronesearch.eval.episodes import chunk_seed
+from dronesearch.eval.evaluate import (
     POLICIES,
     check_policies,
     load_learned,
     load_run_config,
     single_torch_thread,
 )
+from dronesearch.experiment.config import ExperimentConfig, add_set_argument, load_config
+from dronesearch.experiment.errors import UserError
 
 
 def build_parser(prog: str) -> argparse.ArgumentParser:

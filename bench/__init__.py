@@ -1,0 +1,1 @@
+"""Throughput benchmarks of the simulator core and of the trainer."""

@@ -1,0 +1,1 @@
+"""The command line: ``dronesearch COMMAND``, one thin module per command (the top layer)."""

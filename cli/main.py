@@ -1,0 +1,72 @@
+"""``dronesearch`` command: dispatches subcommands to the thin CLIs beside this module.
+
+Each subcommand is a module of this package with a ``main(argv, prog) -> int``. A
+``UserError`` (bad config, path, flag) becomes a one-paragraph message on stderr and exit
+status 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable, Sequence
+from typing import NamedTuple
+
+from dronesearch import __version__
+from dronesearch.cli import bench, demo, plot, render, sweep, train
+from dronesearch.cli import eval as eval_cli
+from dronesearch.experiment.errors import UserError
+
+
+class Command(NamedTuple):
+    """A subcommand: its entry point and its one-line help."""
+
+    main: Callable[[list[str], str], int]
+    help: str
+
+
+COMMANDS: dict[str, Command] = {
+    "train": Command(train.main, "train a team from a YAML config (or --resume a run)"),
+    "eval": Command(eval_cli.main, "evaluate a run's learned team against the baselines"),
+    "render": Command(render.main, "write a video of one episode of a policy"),
+    "plot": Command(plot.main, "plot training curves of one or more runs"),
+    "sweep": Command(sweep.main, "run a grid of train+eval trials (local pool or Ray)"),
+    "bench": Command(bench.main, "print throughput benchmarks of the simulator and trainer"),
+    "demo": Command(demo.main, "the README's main job: a short end-to-end demonstration"),
+}
+
+
+def usage() -> str:
+    """Top-level help text."""
+    width = max(map(len, COMMANDS))
+    rows = "\n".join(f"  {name:<{width}}  {cmd.help}" for name, cmd in COMMANDS.items())
+    return (
+        f"dronesearch {__version__}: decentralized multi-agent RL for multi-target search\n\n"
+        f"usage: dronesearch COMMAND [ARGS...]\n\ncommands:\n{rows}\n\n"
+        "Run `dronesearch COMMAND --help` for the arguments of a command."
+    )
+
+
+def run_command(name: str, argv: Sequence[str]) -> int:
+    """Run the subcommand ``name`` on ``argv``, mapping user errors to exit status 2."""
+    prog = f"dronesearch {name}"
+    try:
+        return int(COMMANDS[name].main(list(argv), prog) or 0)
+    except UserError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``dronesearch`` console script."""
+    args = list(sys.argv[1:] if argv is None else argv)
+    if not args or args[0] in ("-h", "--help"):
+        print(usage())
+        return 0
+    if args[0] == "--version":
+        print(__version__)
+        return 0
+    name = args[0]
+    if name not in COMMANDS:
+        print(f"dronesearch: error: unknown command {name!r}\n\n{usage()}", file=sys.stderr)
+        return 2
+    return run_command(name, args[1:])
