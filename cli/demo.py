@@ -19,6 +19,9 @@ import argparse
 import shlex
 from pathlib import Path
 
+from dronesearch.cli import eval as eval_cli
+from dronesearch.cli import plot, render, train
+from dronesearch.experiment import rundir
 from dronesearch.experiment.errors import UserError
 
 FAST_CONFIG = Path(__file__).resolve().parents[1] / "configs" / "fast.yaml"
@@ -65,7 +68,7 @@ def main(argv: list[str], prog: str = "dronesearch demo") -> int:
     if args.no_progress:
         train_args.append("--no-progress")
     _run("train", train_args)
-    produced = [p for p in set(out.iterdir()) - before if (p / "config.yaml").is_file()]
+    produced = [p for p in set(out.iterdir()) - before if rundir.is_run_dir(p)]
     if len(produced) != 1:
         raise UserError(f"expected one new run folder under {out}, found {len(produced)}")
     run_dir = produced[0]
@@ -77,17 +80,19 @@ def main(argv: list[str], prog: str = "dronesearch demo") -> int:
     )
     print(
         f"\ndemo outputs in {out}/: training.png (curve), episode.gif (learned team), "
-        f"{run_dir.name}/eval/ (eval.json, episodes.csv, returns.png, coverage.png); "
-        f"curves: tensorboard --logdir {run_dir / 'tb'}"
+        f"{run_dir.name}/{rundir.EVAL}/ (eval.json, episodes.csv, returns.png, coverage.png); "
+        f"curves: tensorboard --logdir {run_dir / rundir.TB}"
     )
     return 0
 
 
-def _run(command: str, argv: list[str]) -> None:
-    """Run one subcommand like the CLI does; stop the demo if it fails."""
-    print(f"\n$ dronesearch {command} {shlex.join(argv)}", flush=True)
-    from dronesearch.cli.main import run_command  # the dispatcher imports this module
+STEPS = {"train": train.main, "eval": eval_cli.main, "plot": plot.main, "render": render.main}
+"""The commands the demo runs, by name."""
 
-    status = run_command(command, argv)
+
+def _run(command: str, argv: list[str]) -> None:
+    """Run one subcommand as the CLI does; stop the demo if it fails."""
+    print(f"\n$ dronesearch {command} {shlex.join(argv)}", flush=True)
+    status = STEPS[command](argv, f"dronesearch {command}")
     if status != 0:
         raise SystemExit(status)

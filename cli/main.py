@@ -7,6 +7,7 @@ status 2, never a traceback.
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Callable, Sequence
 from typing import NamedTuple
@@ -54,11 +55,28 @@ def run_command(name: str, argv: Sequence[str]) -> int:
     except UserError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
+
+
+def _quiet_broken_pipe() -> int:
+    """The reader of our output went away (``| head``): no traceback, as in shell tools."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())  # Python flushes stdout again at exit
+    return 141  # 128 + SIGPIPE
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``dronesearch`` console script."""
-    args = list(sys.argv[1:] if argv is None else argv)
+    try:
+        return _dispatch(list(sys.argv[1:] if argv is None else argv))
+    except BrokenPipeError:
+        return _quiet_broken_pipe()
+
+
+def _dispatch(args: list[str]) -> int:
+    """Print the help or the version, or run one command."""
     if not args or args[0] in ("-h", "--help"):
         print(usage())
         return 0

@@ -9,32 +9,28 @@ a crash: ``WorldConfig.max_team_return``, 2700 - 0.3 n for the paper's team).
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import numpy as np
 
 from dronesearch.cli.eval import positive_int
-from dronesearch.eval.evaluate import load_run_config
 from dronesearch.eval.plots import plot_training
+from dronesearch.experiment import rundir
 from dronesearch.experiment.errors import UserError
 
 
 def read_returns(run_dir: Path) -> np.ndarray:
     """Team return of every finished training episode of a run, in order."""
-    path = run_dir / "metrics.jsonl"
-    if not path.is_file():
-        raise UserError(f"{run_dir}: no metrics.jsonl (is it a run folder of dronesearch train?)")
-    returns = []
-    for n, line in enumerate(path.read_text().splitlines(), start=1):
-        if not line.strip():
-            continue
-        try:
-            returns.append(float(json.loads(line)["team_return"]))
-        except (json.JSONDecodeError, KeyError, TypeError, ValueError):
-            raise UserError(f"{path}:{n}: not a metrics line with a team_return") from None
+    if not (run_dir / rundir.METRICS).is_file():
+        raise UserError(
+            f"{run_dir}: no {rundir.METRICS} (is it a run folder of dronesearch train?)"
+        )
+    try:
+        returns = [float(row["team_return"]) for row in rundir.read_metrics(run_dir)]
+    except (KeyError, TypeError, ValueError):
+        raise UserError(f"{run_dir / rundir.METRICS}: a line without a team_return") from None
     if not returns:
-        raise UserError(f"{path}: no finished training episodes yet")
+        raise UserError(f"{run_dir / rundir.METRICS}: no finished training episodes yet")
     return np.array(returns)
 
 
@@ -60,7 +56,7 @@ def main(argv: list[str], prog: str = "dronesearch plot") -> int:
     args = build_parser(prog).parse_args(argv)
     curves, labels, bounds = [], [], set()
     for run in args.run_dirs:
-        cfg = load_run_config(run)
+        cfg = rundir.read_config(run)
         curves.append(read_returns(run))
         labels.append(run.name)
         w = cfg.world

@@ -14,18 +14,18 @@ from pathlib import Path
 import numpy as np
 
 from dronesearch.agents.baselines import baseline_team
+from dronesearch.agents.rollout import chunk_seed
 from dronesearch.agents.team import TeamPolicy
 from dronesearch.cli.eval import positive_int
 from dronesearch.envs.core import BatchedSearchWorld
 from dronesearch.envs.render import render_world, status_line, write_video
-from dronesearch.eval.episodes import chunk_seed
 from dronesearch.eval.evaluate import (
     POLICIES,
     check_policies,
     load_learned,
-    load_run_config,
     single_torch_thread,
 )
+from dronesearch.experiment import rundir
 from dronesearch.experiment.config import ExperimentConfig, add_set_argument, load_config
 from dronesearch.experiment.errors import UserError
 
@@ -72,7 +72,7 @@ def main(argv: list[str], prog: str = "dronesearch render") -> int:
     if args.fps <= 0 or (args.scale is not None and args.scale <= 0):
         raise UserError("--fps and --scale must be positive")
     if args.run_dir is not None:
-        cfg = load_run_config(args.run_dir)
+        cfg = rundir.read_config(args.run_dir)
         name = args.policy or "learned"
     else:
         cfg = load_config(args.config, args.overrides)

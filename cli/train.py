@@ -11,12 +11,14 @@ saving a checkpoint and printing how to resume).
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
-from dronesearch.experiment.config import add_set_argument
+from dronesearch.experiment import rundir
+from dronesearch.experiment.config import add_set_argument, load_config
 from dronesearch.experiment.errors import TrainingInterruptedError, UserError
+from dronesearch.train.run import resume_run, train_run
+from dronesearch.train.summary import format_summary
 
 
 def build_parser(prog: str) -> argparse.ArgumentParser:
@@ -59,20 +61,14 @@ def main(argv: list[str], prog: str = "dronesearch train") -> int:
                     "--resume continues a run with its own config; it takes no "
                     f"{', '.join(given)}. To train with another config, start a new run."
                 )
-            from dronesearch.train.run import resume_run
-
             run_dir = resume_run(args.resume, progress=not args.no_progress, command=command)
         else:
             if args.config is None:
                 raise UserError("give a CONFIG file (e.g. configs/smoke.yaml) or --resume RUN_DIR")
-            from dronesearch.experiment.config import load_config
-
             overrides = list(args.overrides) + (
                 [f"seed={args.seed}"] if args.seed is not None else []
             )
             cfg = load_config(args.config, overrides)
-            from dronesearch.train.run import train_run
-
             run_dir = train_run(
                 cfg, args.out or Path("runs"), progress=not args.no_progress, command=command
             )
@@ -82,8 +78,6 @@ def main(argv: list[str], prog: str = "dronesearch train") -> int:
     except KeyboardInterrupt:
         print(f"{prog}: interrupted", file=sys.stderr)
         return 130
-    summary = json.loads((run_dir / "summary.json").read_text())
-    from dronesearch.train.summary import format_summary
-
+    summary = rundir.read_summary(run_dir) or {}
     print(format_summary(summary))
     return 0

@@ -29,14 +29,35 @@ this episode. The test ``tests/test_observation.py`` checks this table against t
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 
 from dronesearch.envs.config import WorldConfig
 
-if TYPE_CHECKING:
-    from dronesearch.envs.core import BatchedSearchWorld
+
+class WorldArrays(Protocol):
+    """The world state an observation is built from (``envs.core.WorldArrays`` has it).
+
+    B worlds, N drones, T targets; the builder reads these arrays and nothing else.
+    """
+
+    cfg: WorldConfig
+    pos: np.ndarray
+    """(B, N, 2) drone positions, m."""
+    speed: np.ndarray
+    """(B, N) speeds, m/s."""
+    heading_cs: np.ndarray
+    """(2, B, N) cosine and sine of the direction of motion."""
+    yaw_cs: np.ndarray
+    """(2, B, N) cosine and sine of the camera yaw."""
+    found: np.ndarray
+    """(B, T) targets found so far."""
+    t: np.ndarray
+    """(B,) steps taken in the episode."""
+    coverage: np.ndarray | None
+    """(B, N, cells) each drone's swept cells, if the ``coverage`` feature is on."""
+
 
 PAPER_FEATURES: tuple[tuple[str, float, float], ...] = (
     ("x", 0.0, 1.0),
@@ -124,7 +145,7 @@ class ObservationBuilder:
         self.zero, self.two = np.float32(0), np.float32(2)  # numpy scalars are cheaper in ufuncs
         self.paper_only = cfg.observation.features == ["paper"]
 
-    def __call__(self, world: BatchedSearchWorld, worlds: np.ndarray | None = None) -> np.ndarray:
+    def __call__(self, world: WorldArrays, worlds: np.ndarray | None = None) -> np.ndarray:
         """Observations of all worlds, or of the worlds in the index array ``worlds``."""
         sel = slice(None) if worlds is None else worlds
         pos = world.pos[sel]
@@ -146,9 +167,7 @@ class ObservationBuilder:
                 i += cells
         return out
 
-    def _paper(
-        self, world: BatchedSearchWorld, sel: slice | np.ndarray, pos: np.ndarray
-    ) -> np.ndarray:
+    def _paper(self, world: WorldArrays, sel: slice | np.ndarray, pos: np.ndarray) -> np.ndarray:
         """The ``paper`` features as a (M, N, 12) view of feature-major planes (12, M, N)."""
         planes = np.empty((len(PAPER_FEATURES), *pos.shape[:2]), dtype=np.float32)
         xy = planes[0:2]  # first in metres, clipped to the area (a crashed drone is shown on
@@ -169,6 +188,6 @@ class ObservationBuilder:
         return planes.transpose(1, 2, 0)
 
 
-def build_observations(world: BatchedSearchWorld, worlds: np.ndarray | None = None) -> np.ndarray:
+def build_observations(world: WorldArrays, worlds: np.ndarray | None = None) -> np.ndarray:
     """Observations of every drone in every world (or in ``worlds``), (B, N, D) float32."""
     return ObservationBuilder(world.cfg)(world, worlds)

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import contextlib
 import csv
-import json
 import time
 import zipfile
 from collections.abc import Iterator, Sequence
@@ -21,12 +20,13 @@ from typing import Any
 import numpy as np
 
 from dronesearch.agents.baselines import BASELINES, baseline_team, make_teammates
+from dronesearch.agents.rollout import play_episodes
 from dronesearch.agents.team import LearnedTeam, MixedTeam, TeamPolicy
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import EPISODE_KEYS, BatchedSearchWorld
-from dronesearch.eval.episodes import play_episodes
-from dronesearch.eval.stats import compare, json_safe, summarize
-from dronesearch.experiment.config import ExperimentConfig, load_config
+from dronesearch.eval.stats import compare, summarize
+from dronesearch.experiment import records, rundir
+from dronesearch.experiment.config import ExperimentConfig
 from dronesearch.experiment.errors import UserError
 
 POLICIES = ("learned", *BASELINES)
@@ -80,13 +80,13 @@ def load_learned(run_dir: Path, cfg: ExperimentConfig) -> TeamPolicy:
     With ``train.teammates`` the team is the learned drones plus the same fixed baselines
     they trained with.
     """
-    models = run_dir / "models"
+    models = run_dir / rundir.MODELS
     n = cfg.world.n_drones
     learners = cfg.learner_drones
     if not models.is_dir() or not any(models.glob("*.zip")):
         hint = (
             " (checkpoints exist: resume the run to finish it)"
-            if (run_dir / "checkpoints").is_dir()
+            if rundir.has_checkpoint(run_dir)
             else ""
         )
         raise UserError(
@@ -255,8 +255,8 @@ def evaluate_run(
 ) -> dict[str, Any]:
     """Evaluate a run folder's learned team and baselines; writes ``RUN/eval/`` by default."""
     run_dir = Path(run_dir)
-    cfg = load_run_config(run_dir)
-    target = (out_dir or run_dir / "eval") if write else None
+    cfg = rundir.read_config(run_dir)
+    target = (out_dir or run_dir / rundir.EVAL) if write else None
     return evaluate_config(
         cfg,
         policies,
@@ -268,16 +268,6 @@ def evaluate_run(
         n_worlds=n_worlds,
         progress=progress,
     )
-
-
-def load_run_config(run_dir: Path) -> ExperimentConfig:
-    """The resolved config of a run folder."""
-    if not run_dir.is_dir():
-        raise UserError(f"run folder not found: {run_dir}")
-    path = run_dir / "config.yaml"
-    if not path.is_file():
-        raise UserError(f"{run_dir} is not a run folder: it has no config.yaml")
-    return load_config(path)
 
 
 CSV_COLUMNS = ("policy", "episode", *EPISODE_KEYS)
@@ -293,9 +283,9 @@ def write_outputs(
     from dronesearch.eval.plots import plot_coverage, plot_returns
 
     out_dir.mkdir(parents=True, exist_ok=True)
-    (out_dir / "eval.json").write_text(json.dumps(json_safe(summary), indent=2) + "\n")
+    records.write_json(out_dir / rundir.EVAL_JSON, summary)
     n = world.n_drones
-    with (out_dir / "episodes.csv").open("w", newline="") as f:
+    with (out_dir / rundir.EPISODES_CSV).open("w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow([*CSV_COLUMNS, *(f"drone_{i}_return" for i in range(n))])
         for name, ep in per_episode.items():
@@ -306,9 +296,9 @@ def write_outputs(
                     row.append("" if isinstance(v, float) and np.isnan(v) else _fmt(v))
                 row += [_fmt(float(r)) for r in ep["drone_returns"][k]]
                 writer.writerow(row)
-    plot_returns(summary, out_dir / "returns.png")
+    plot_returns(summary, out_dir / rundir.RETURNS_PNG)
     grids = {name: ep["coverage_grid"].mean(axis=0) for name, ep in per_episode.items()}
-    plot_coverage(grids, world, out_dir / "coverage.png")
+    plot_coverage(grids, world, out_dir / rundir.COVERAGE_PNG)
 
 
 def _fmt(v: Any) -> Any:

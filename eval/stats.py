@@ -119,16 +119,3 @@ def summarize(episodes: dict[str, np.ndarray]) -> dict[str, Any]:
         "area_covered": mean_ci(episodes["area_covered"])["mean"],
         "localisation_error_m": mean_ci(episodes["localisation_error_m"])["mean"],
     }
-
-
-def json_safe(value: Any) -> Any:
-    """``value`` with NaN and infinities replaced by None and numpy scalars by Python ones."""
-    if isinstance(value, dict):
-        return {k: json_safe(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [json_safe(v) for v in value]
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value

@@ -9,9 +9,12 @@ RUN/checkpoints/     ckpt_{world_steps}.pkl, the newest K (see train.checkpoint)
 RUN/tb/              TensorBoard: drone_{i}/... (SB3 loggers) and team/ (team scalars)
 RUN/metrics.jsonl    one JSON object per finished training episode
 RUN/summary.json     end of training: totals, throughput, quick evaluation
+RUN/eval/            dronesearch eval: eval.json, episodes.csv, returns.png, coverage.png
 ```
 
-No hostname or user name is recorded. Run folders belong under ``runs/`` (gitignored).
+This module owns the format: every other module names these files through its constants and
+reads or writes them through its functions. No hostname or user name is recorded. Run
+folders belong under ``runs/`` (gitignored).
 """
 
 from __future__ import annotations
@@ -30,8 +33,18 @@ import yaml
 
 import dronesearch
 from dronesearch.experiment import checkpoint as ckpt
-from dronesearch.experiment.config import ExperimentConfig, diff_key_paths, validate_config
+from dronesearch.experiment.config import (
+    ExperimentConfig,
+    diff_key_paths,
+    load_config,
+    validate_config,
+)
 from dronesearch.experiment.errors import ConfigError, UserError
+from dronesearch.experiment.records import (
+    MetricsLog,
+    read_json,
+    read_jsonl,
+)
 
 CONFIG = "config.yaml"
 COMMAND = "command.txt"
@@ -41,6 +54,26 @@ SUMMARY = "summary.json"
 MODELS = "models"
 CHECKPOINTS = "checkpoints"
 TB = "tb"
+EVAL = "eval"
+"""Default output folder of ``dronesearch eval`` inside the run folder, holding:"""
+EVAL_JSON = "eval.json"
+EPISODES_CSV = "episodes.csv"
+RETURNS_PNG = "returns.png"
+COVERAGE_PNG = "coverage.png"
+
+
+def is_run_dir(path: Path) -> bool:
+    """``path`` holds a run (its resolved config)."""
+    return (path / CONFIG).is_file()
+
+
+def read_config(run_dir: Path) -> ExperimentConfig:
+    """The resolved config of a run folder; a clear ``UserError`` if it is not one."""
+    if not run_dir.is_dir():
+        raise UserError(f"run folder not found: {run_dir}")
+    if not is_run_dir(run_dir):
+        raise UserError(f"{run_dir} is not a run folder: it has no {CONFIG}")
+    return load_config(run_dir / CONFIG)
 
 
 def utc_now() -> str:
@@ -146,11 +179,33 @@ def note_resume(run_dir: Path) -> None:
     path.write_text(json.dumps(meta, indent=2) + "\n")
 
 
-def write_json(path: Path, data: dict[str, Any]) -> None:
-    """Write a JSON file via a temporary file, so readers never see half of it."""
-    tmp = path.with_name(f".tmp-{path.name}")
-    tmp.write_text(json.dumps(data, indent=2) + "\n")
-    tmp.replace(path)
+def read_summary(run_dir: Path) -> dict[str, Any] | None:
+    """The run's ``summary.json`` (``None`` before the run has written one)."""
+    return read_json(run_dir / SUMMARY)
+
+
+def run_status(run_dir: Path) -> str | None:
+    """``status`` of the run's summary: ``completed``, ``diverged``, or None (none yet)."""
+    summary = read_summary(run_dir)
+    return None if summary is None else str(summary.get("status"))
+
+
+def has_checkpoint(run_dir: Path) -> bool:
+    """The run left at least one checkpoint to resume from."""
+    return bool(ckpt.list_checkpoints(run_dir / CHECKPOINTS))
+
+
+def read_metrics(run_dir: Path) -> list[dict[str, Any]]:
+    """The per-episode records of ``run_dir/metrics.jsonl`` (empty if there is none yet).
+
+    See ``records.read_jsonl`` for how damaged lines are handled.
+    """
+    return read_jsonl(run_dir / METRICS)
+
+
+def metrics_log(run_dir: Path, keep_lines: int | None = None) -> MetricsLog:
+    """The writer of ``run_dir/metrics.jsonl``: new, or cut back to ``keep_lines`` on resume."""
+    return MetricsLog(run_dir / METRICS, keep_lines)
 
 
 def check_resumable(run_dir: Path) -> tuple[ExperimentConfig, Path, dict[str, Any]]:
@@ -200,7 +255,4 @@ def _completed(run_dir: Path) -> bool:
     A finished run that crashed in its final evaluation has not: resuming it just saves the
     models and evaluates.
     """
-    try:
-        return bool(json.loads((run_dir / SUMMARY).read_text()).get("status") == "completed")
-    except (OSError, ValueError):
-        return False
+    return run_status(run_dir) == "completed"

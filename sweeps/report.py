@@ -23,7 +23,16 @@ from typing import Any
 
 import numpy as np
 
-from dronesearch.sweeps.sweep import RUN_DIR, TRIALS_DIR, read_metrics
+from dronesearch.experiment.records import write_json
+from dronesearch.experiment.rundir import read_metrics
+from dronesearch.sweeps.layout import (
+    CURVES_PNG,
+    RETURNS_PNG,
+    RUN_DIR,
+    SUMMARY_CSV,
+    SUMMARY_JSON,
+    TRIALS_DIR,
+)
 from dronesearch.sweeps.spec import Sweep
 
 FIXED_COLUMNS = (
@@ -47,7 +56,7 @@ def write_report(sweep: Sweep, sweep_dir: Path, results: dict[str, dict[str, Any
     keys = list(sweep.spec.grid)
     rows = [summary_row(r, keys) for r in results.values()]
     columns = _columns(rows, keys)
-    with (sweep_dir / "summary.csv").open("w", newline="") as fh:
+    with (sweep_dir / SUMMARY_CSV).open("w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=columns, extrasaction="ignore")
         writer.writeheader()
         for row in rows:
@@ -62,10 +71,10 @@ def write_report(sweep: Sweep, sweep_dir: Path, results: dict[str, dict[str, Any
         "trials": rows,
         "groups": groups,
     }
-    (sweep_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
+    write_json(sweep_dir / SUMMARY_JSON, summary)
     if any(r["status"] == "ok" for r in rows):
-        plot_returns(groups, keys, sweep_dir / "returns.png", title=sweep.spec.name)
-        plot_learning_curves(sweep, sweep_dir, results, sweep_dir / "learning_curves.png")
+        plot_returns(groups, keys, sweep_dir / RETURNS_PNG, title=sweep.spec.name)
+        plot_learning_curves(sweep, sweep_dir, results, sweep_dir / CURVES_PNG)
 
 
 def summary_row(result: dict[str, Any], keys: list[str]) -> dict[str, Any]:

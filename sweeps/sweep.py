@@ -33,15 +33,20 @@ from pathlib import Path
 from typing import Any
 
 from dronesearch.experiment.config import ExperimentConfig, diff_key_paths
+from dronesearch.experiment import records, rundir
 from dronesearch.experiment.errors import UserError
 from dronesearch.sweeps.backends import Backend
+from dronesearch.sweeps.layout import (
+    ERROR_FILE,
+    RESULT_FILE,
+    RUN_DIR,
+    SWEEP_FILE,
+    TRIAL_FILE,
+    TRIALS_DIR,
+)
 from dronesearch.sweeps.spec import Sweep
 
-TRIALS_DIR = "trials"
-RUN_DIR = "run"
-RESULT_FILE = "result.json"
-ERROR_FILE = "error.txt"
-TRIAL_FILE = "trial.json"
+
 FINAL_FRACTION = 0.1
 """``final_train_return`` averages the team return of the last 10% of training episodes."""
 
@@ -102,10 +107,10 @@ def tasks_for(sweep: Sweep, sweep_dir: Path) -> list[TrialTask]:
 
 def trial_state(task: TrialTask) -> str:
     """``done`` (result ok), ``failed``, ``resume`` (has a checkpoint) or ``new``."""
-    result = read_json(task.trial_dir / RESULT_FILE)
+    result = records.read_json(task.trial_dir / RESULT_FILE)
     if result is not None and result.get("status") == "ok":
         return "done"
-    if has_checkpoint(task.trial_dir / RUN_DIR):
+    if rundir.has_checkpoint(task.trial_dir / RUN_DIR):
         return "resume"
     return "failed" if result is not None else "new"
 
@@ -127,12 +132,12 @@ def run_sweep(
         raise UserError(f"no trial of {sweep.path} matches --only")
     check_stale(tasks)
     (sweep_dir / TRIALS_DIR).mkdir(parents=True, exist_ok=True)
-    (sweep_dir / "sweep.yaml").write_text(sweep.text)
+    (sweep_dir / SWEEP_FILE).write_text(sweep.text)
 
     results: dict[str, dict[str, Any]] = {}
     skipped = [t.trial_id for t in tasks if trial_state(t) == "done"]
     for trial_id in skipped:
-        results[trial_id] = read_json(sweep_dir / TRIALS_DIR / trial_id / RESULT_FILE) or {}
+        results[trial_id] = records.read_json(sweep_dir / TRIALS_DIR / trial_id / RESULT_FILE) or {}
     # Seed-major order: every grid point's first seed before any second seed, so a sweep
     # stopped halfway already covers the whole grid.
     pending = sorted(
@@ -167,10 +172,10 @@ def check_stale(tasks: list[TrialTask]) -> None:
     """Refuse to mix results: an existing trial folder must have been run with the same config."""
     stale = []
     for task in tasks:
-        old = read_json(task.trial_dir / TRIAL_FILE)
+        old = records.read_json(task.trial_dir / TRIAL_FILE)
         if old is None:
             continue
-        new = _plain(task.config)
+        new = records.jsonable(task.config)
         try:  # through today's types: a key added since, with its default, is no change
             then = ExperimentConfig.model_validate(old.get("config") or {}).to_dict()
         except ValueError:
@@ -191,7 +196,7 @@ def execute_trial(task: TrialTask, trial_fn: TrialFn) -> dict[str, Any]:
     for name in (RESULT_FILE, ERROR_FILE):
         (task.trial_dir / name).unlink(missing_ok=True)
     trial_info = {k: v for k, v in asdict(task).items() if k != "trial_dir"}
-    write_json(task.trial_dir / TRIAL_FILE, trial_info)
+    records.write_json(task.trial_dir / TRIAL_FILE, trial_info)
     start = time.perf_counter()
     try:
         metrics = trial_fn(task)
@@ -199,7 +204,7 @@ def execute_trial(task: TrialTask, trial_fn: TrialFn) -> dict[str, Any]:
         return record_failure(task, exc, wall_time_s=time.perf_counter() - start)
     result = _base_result(task, "ok", time.perf_counter() - start)
     result.update(metrics)
-    write_json(task.trial_dir / RESULT_FILE, result)
+    records.write_json(task.trial_dir / RESULT_FILE, result)
     return result
 
 
@@ -213,7 +218,7 @@ def record_failure(
     (task.trial_dir / ERROR_FILE).write_text(f"{message}\n\n{trace}")
     result = _base_result(task, "failed", wall_time_s)
     result["error"] = message
-    write_json(task.trial_dir / RESULT_FILE, result)
+    records.write_json(task.trial_dir / RESULT_FILE, result)
     return result
 
 
@@ -223,7 +228,7 @@ def train_and_evaluate(task: TrialTask) -> dict[str, Any]:
 
     cfg = ExperimentConfig.model_validate(task.config)
     run_dir = task.trial_dir / RUN_DIR
-    status = run_status(run_dir)
+    status = rundir.run_status(run_dir)
     if status == "completed":
         pass  # only the evaluation is missing (it failed or was interrupted)
     elif status == "diverged":  # deterministic: resuming would diverge at the same step
@@ -231,7 +236,7 @@ def train_and_evaluate(task: TrialTask) -> dict[str, Any]:
             f"training diverged in an earlier attempt (see {run_dir / 'summary.json'}); "
             "delete the trial folder to train it again"
         )
-    elif has_checkpoint(run_dir):
+    elif rundir.has_checkpoint(run_dir):
         resume_run(run_dir, progress=False, command=task.command)
     else:
         if run_dir.exists():  # started but killed before its first checkpoint
@@ -239,7 +244,7 @@ def train_and_evaluate(task: TrialTask) -> dict[str, Any]:
         train_run(cfg, run_dir=run_dir, progress=False, command=task.command)
     metrics: dict[str, Any] = {"run_dir": str(run_dir), **training_summary(run_dir)}
     if task.eval.get("enabled", True):
-        from dronesearch.eval.evaluate import evaluate_run
+        from dronesearch.eval.evaluate import evaluate_run  # lazy import: worker only
 
         summary = evaluate_run(
             run_dir,
@@ -250,7 +255,7 @@ def train_and_evaluate(task: TrialTask) -> dict[str, Any]:
             write=True,
         )
         metrics.update(eval_metrics(summary))
-    return _plain(metrics)
+    return records.jsonable(metrics)
 
 
 def eval_metrics(summary: dict[str, Any]) -> dict[str, Any]:
@@ -269,63 +274,22 @@ def eval_metrics(summary: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def run_status(run_dir: Path) -> str | None:
-    """``status`` of the run's summary.json: ``completed``, ``diverged``, or None (none yet)."""
-    summary = read_json(run_dir / "summary.json")
-    return None if summary is None else str(summary.get("status"))
-
-
-def has_checkpoint(run_dir: Path) -> bool:
-    """The run left at least one checkpoint to resume from."""
-    from dronesearch.experiment.checkpoint import list_checkpoints
-
-    return bool(list_checkpoints(run_dir / "checkpoints"))
-
-
 def training_summary(run_dir: Path) -> dict[str, Any]:
     """Episodes trained and the mean team return of the last 10% of them (metrics.jsonl).
 
     Also the training wall time and world-steps over every start and resume (summary.json).
     """
-    returns = [float(row["team_return"]) for row in read_metrics(run_dir) if "team_return" in row]
+    returns = [
+        float(row["team_return"]) for row in rundir.read_metrics(run_dir) if "team_return" in row
+    ]
     k = max(1, round(len(returns) * FINAL_FRACTION))
-    run = read_json(run_dir / "summary.json") or {}
+    run = rundir.read_summary(run_dir) or {}
     return {
         "train_episodes": len(returns),
         "final_train_return": sum(returns[-k:]) / k if returns else None,
         "train_wall_time_s": run.get("wall_time_s"),
         "world_steps": run.get("world_steps"),
     }
-
-
-def read_metrics(run_dir: Path) -> list[dict[str, Any]]:
-    """The per-episode rows of ``run_dir/metrics.jsonl`` (empty if there is none)."""
-    path = run_dir / "metrics.jsonl"
-    if not path.is_file():
-        return []
-    rows = []
-    for line in path.read_text().splitlines():
-        try:
-            rows.append(json.loads(line))
-        except json.JSONDecodeError:  # a line cut short by a kill
-            continue
-    return rows
-
-
-def read_json(path: Path) -> dict[str, Any] | None:
-    """A JSON object from ``path``, or ``None`` if it is missing or unreadable."""
-    try:
-        data = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError):
-        return None
-    return data if isinstance(data, dict) else None
-
-
-def write_json(path: Path, data: Any) -> None:
-    """Write JSON atomically (a killed worker never leaves half a result file)."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(_plain(data), indent=2) + "\n")
-    os.replace(tmp, path)
 
 
 def _base_result(task: TrialTask, status: str, wall_time_s: float | None) -> dict[str, Any]:
@@ -336,17 +300,6 @@ def _base_result(task: TrialTask, status: str, wall_time_s: float | None) -> dic
         "status": status,
         "wall_time_s": wall_time_s,
     }
-
-
-def _plain(data: Any) -> Any:
-    """JSON-ready copy: numpy scalars and arrays to Python, paths and tuples to str and list."""
-    return json.loads(json.dumps(data, default=_default))
-
-
-def _default(obj: Any) -> Any:
-    if hasattr(obj, "tolist"):
-        return obj.tolist()
-    return str(obj)
 
 
 def _one_line(result: dict[str, Any]) -> str:

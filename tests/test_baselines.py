@@ -9,10 +9,10 @@ import pytest
 
 from dronesearch.agents.baselines import BASELINES, SweepPolicy, baseline_team, make_baseline
 from dronesearch.agents.config import BaselinesConfig
+from dronesearch.agents.rollout import play_episodes
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import BatchedSearchWorld
 from dronesearch.envs.observation import build_observations
-from dronesearch.eval.episodes import play_episodes
 
 PAPER = WorldConfig()
 NOISELESS = {"noise": {"direction_std_rad": 0.0, "speed_std_mps": 0.0, "yaw_std_rad": 0.0}}

@@ -24,8 +24,8 @@ from dronesearch.agents.masked import NonFiniteError
 from dronesearch.experiment import checkpoint as ckpt
 from dronesearch.experiment.config import load_config
 from dronesearch.experiment.errors import TrainingDivergedError, TrainingInterruptedError, UserError
+from dronesearch.experiment.rundir import read_metrics
 from dronesearch.train import run as run_mod
-from dronesearch.train.metrics import read_metrics
 
 SMOKE = Path(__file__).resolve().parent.parent / "configs" / "smoke.yaml"
 
@@ -166,12 +166,10 @@ def test_crash_while_checkpointing_then_resume_matches(
     monkeypatch.setattr(ckpt, "_dump", real_dump)
     _, state = ckpt.load_latest(run_dir / "checkpoints")
     assert state["world_steps"] == 512  # the second checkpoint; the third never appeared
-    assert len(read_metrics(run_dir / "metrics.jsonl")) > state["loop"]["metrics_lines"]
+    assert len(read_metrics(run_dir)) > state["loop"]["metrics_lines"]
 
     fake.resume_run(run_dir, progress=False)
-    assert _strip(read_metrics(run_dir / "metrics.jsonl")) == _strip(
-        read_metrics(ref / "metrics.jsonl")
-    )
+    assert _strip(read_metrics(run_dir)) == _strip(read_metrics(ref))
     assert len(ckpt.list_checkpoints(run_dir / "checkpoints")) == 2
     with pytest.raises(UserError, match="already finished"):
         fake.resume_run(run_dir, progress=False)

@@ -16,12 +16,12 @@ from stable_baselines3 import A2C
 
 from dronesearch.agents.baselines import baseline_team
 from dronesearch.agents.config import BaselinesConfig
+from dronesearch.agents.rollout import play_episodes
 from dronesearch.agents.team import LearnedTeam
 from dronesearch.cli.main import run_command
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import EPISODE_KEYS, BatchedSearchWorld
 from dronesearch.envs.vec_env import LockstepWorld
-from dronesearch.eval.episodes import play_episodes
 from dronesearch.eval.evaluate import evaluate_config, evaluate_run
 from dronesearch.experiment.config import load_config
 from dronesearch.experiment.errors import UserError

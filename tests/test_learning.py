@@ -17,8 +17,8 @@ import torch as th
 from dronesearch.agents.baselines import baseline_team
 from dronesearch.agents.config import BaselinesConfig, LearnerConfig
 from dronesearch.agents.coordinator import Coordinator
+from dronesearch.agents.rollout import play_episodes
 from dronesearch.envs.config import WorldConfig
-from dronesearch.eval.episodes import play_episodes
 
 WORLD = WorldConfig(area_width_m=15, area_height_m=15, max_steps=60, n_drones=1, n_targets=1)
 LEARNER = LearnerConfig(

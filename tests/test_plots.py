@@ -13,9 +13,9 @@ import yaml
 from PIL import Image
 
 from dronesearch.agents.baselines import baseline_team
+from dronesearch.agents.rollout import play_episodes
 from dronesearch.cli.main import run_command
 from dronesearch.cli.plot import read_returns
-from dronesearch.eval.episodes import play_episodes
 from dronesearch.eval.plots import plot_training, smooth
 from dronesearch.experiment.config import load_config
 

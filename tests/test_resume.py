@@ -21,8 +21,8 @@ from dronesearch.agents.coordinator import Coordinator
 from dronesearch.experiment import checkpoint as ckpt
 from dronesearch.experiment.config import load_config
 from dronesearch.experiment.errors import TrainingInterruptedError, UserError
+from dronesearch.experiment.rundir import read_metrics
 from dronesearch.train import run as run_mod
-from dronesearch.train.metrics import read_metrics
 
 SMOKE = Path(__file__).resolve().parent.parent / "configs" / "smoke.yaml"
 SETS = ["train.total_steps=640", "train.tensorboard=false", "train.final_eval_episodes=4"]
@@ -69,12 +69,12 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def test_same_seed_same_metrics(reference: Path, tmp_path: Path) -> None:
     again = run_mod.train_run(load_config(SMOKE, SETS), run_dir=tmp_path / "again", progress=False)
-    assert len(read_metrics(reference / "metrics.jsonl")) >= 10
-    assert _strip(again / "metrics.jsonl") == _strip(reference / "metrics.jsonl")
+    assert len(read_metrics(reference)) >= 10
+    assert _strip(again) == _strip(reference)
     other = run_mod.train_run(
         load_config(SMOKE, [*SETS, "seed=1"]), run_dir=tmp_path / "seed1", progress=False
     )
-    assert _strip(other / "metrics.jsonl") != _strip(reference / "metrics.jsonl")
+    assert _strip(other) != _strip(reference)
 
 
 def test_interrupt_then_resume_equals_uninterrupted(
@@ -91,7 +91,7 @@ def test_interrupt_then_resume_equals_uninterrupted(
     assert not (run_dir / "summary.json").exists()
 
     run_mod.resume_run(run_dir, progress=False)
-    assert _strip(run_dir / "metrics.jsonl") == _strip(reference / "metrics.jsonl")
+    assert _strip(run_dir) == _strip(reference)
     mine, ref = _params(run_dir / "models"), _params(reference / "models")
     assert mine.keys() == ref.keys() and len(mine) > 0
     assert all(torch.equal(mine[k], ref[k]) for k in ref)
@@ -113,9 +113,9 @@ def test_resume_from_periodic_checkpoint_after_a_crash(
         )
     latest, state = ckpt.load_latest(run_dir / "checkpoints")
     assert latest.name == "ckpt_000000000224.pkl"
-    assert len(read_metrics(run_dir / "metrics.jsonl")) > state["loop"]["metrics_lines"]
+    assert len(read_metrics(run_dir)) > state["loop"]["metrics_lines"]
     run_mod.resume_run(run_dir, progress=False)
-    assert _strip(run_dir / "metrics.jsonl") == _strip(reference / "metrics.jsonl")
+    assert _strip(run_dir) == _strip(reference)
 
 
 def test_resume_refuses_an_edited_config(reference: Path, tmp_path: Path) -> None:
@@ -148,6 +148,6 @@ def test_tensorboard_after_crash_and_resume_has_no_duplicates(
     acc = EventAccumulator(str(run_dir / "tb"))
     acc.Reload()
     steps = [e.step for e in acc.Scalars("team/return")]
-    assert steps == [r["world_steps"] for r in read_metrics(run_dir / "metrics.jsonl")]
+    assert steps == [r["world_steps"] for r in read_metrics(run_dir)]
     throughput = [e.step for e in acc.Scalars("time/world_steps_per_s")]
     assert throughput == sorted(set(throughput)) and throughput[-1] >= 640

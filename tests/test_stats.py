@@ -10,13 +10,13 @@ import pytest
 
 from dronesearch.eval.stats import (
     compare,
-    json_safe,
     mean_ci,
     paired_bootstrap,
     summarize,
     wilcoxon_p,
     wilson_ci,
 )
+from dronesearch.experiment.records import jsonable
 
 
 def test_mean_ci_known_values():
@@ -88,5 +88,5 @@ def test_summarize_counts_steps_of_successes_only():
     assert s["targets_found"] == 1.75 and s["crashes_per_episode"] == 1.0
     assert s["localisation_error_m"] == pytest.approx(0.3)
     assert s["team_return"]["mean"] == 1125.0
-    text = json.dumps(json_safe({"x": float("nan"), "y": [np.float32(1.5), np.int64(2)]}))
+    text = json.dumps(jsonable({"x": float("nan"), "y": [np.float32(1.5), np.int64(2)]}))
     assert json.loads(text) == {"x": None, "y": [1.5, 2]}

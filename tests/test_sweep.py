@@ -21,8 +21,9 @@ import pytest
 from dronesearch.cli import main as cli
 from dronesearch.experiment.errors import ConfigError, UserError
 from dronesearch.sweeps.backends import LocalBackend, SerialBackend, make_backend
+from dronesearch.sweeps.layout import ERROR_FILE, RESULT_FILE, TRIALS_DIR
 from dronesearch.sweeps.spec import load_sweep
-from dronesearch.sweeps.sweep import ERROR_FILE, RESULT_FILE, TRIALS_DIR, TrialTask, run_sweep
+from dronesearch.sweeps.sweep import TrialTask, run_sweep
 
 SMOKE = Path(__file__).resolve().parent.parent / "configs" / "smoke.yaml"
 LOG = "executions.log"

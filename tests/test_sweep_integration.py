@@ -17,10 +17,12 @@ import pytest
 
 import dronesearch.train.run
 from dronesearch.cli import main as cli
+from dronesearch.experiment.rundir import read_metrics
 from dronesearch.sweeps.backends import RayBackend, SerialBackend
+from dronesearch.sweeps.layout import RUN_DIR, TRIALS_DIR
 from dronesearch.sweeps.report import return_metric
 from dronesearch.sweeps.spec import load_sweep
-from dronesearch.sweeps.sweep import FINAL_FRACTION, RUN_DIR, TRIALS_DIR, read_metrics, run_sweep
+from dronesearch.sweeps.sweep import FINAL_FRACTION, run_sweep
 
 SMOKE = Path(__file__).resolve().parent.parent / "configs" / "smoke.yaml"
 IDS = ["n_drones=2__seed=0", "n_drones=2__seed=1", "n_drones=3__seed=0", "n_drones=3__seed=1"]

@@ -17,7 +17,7 @@ from stable_baselines3 import A2C
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
 from dronesearch.experiment.config import load_config
-from dronesearch.train.metrics import read_metrics
+from dronesearch.experiment.rundir import read_metrics
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE = ROOT / "configs" / "smoke.yaml"
@@ -59,7 +59,7 @@ def test_train_writes_the_run_folder(
     assert meta["seed"] == 3 and meta["version"] and meta["stable_baselines3"]
     assert meta["git_revision"] is None or len(meta["git_revision"]) == 40
 
-    records = read_metrics(run / "metrics.jsonl")
+    records = read_metrics(run)
     assert records and [r["episode"] for r in records] == list(range(len(records)))
     for key in (
         "tick",
@@ -98,7 +98,7 @@ def test_tensorboard_has_team_and_drone_scalars(
     missing = [t for t in [*TEAM_TAGS, "time/world_steps_per_s"] if t not in tags]
     assert not missing, sorted(tags)
     assert {"drone_0/train/value_loss", "drone_1/train/policy_loss"} <= tags
-    records = read_metrics(run / "metrics.jsonl")
+    records = read_metrics(run)
     steps = [e.step for e in acc.Scalars("team/return")]
     assert steps == [r["world_steps"] for r in records]
     assert [e.value for e in acc.Scalars("team/return")] == pytest.approx(
@@ -185,11 +185,11 @@ def test_ctrl_c_checkpoints_says_how_to_resume_and_resumes(tmp_path: Path) -> No
     assert f"dronesearch train --resume {run}" in stderr
     assert len(list((run / "checkpoints").glob("ckpt_*.pkl"))) == 1
     assert not (run / "summary.json").exists()
-    lines_at_stop = len(read_metrics(run / "metrics.jsonl"))
+    lines_at_stop = len(read_metrics(run))
 
     proc2 = dronesearch("train", "--resume", str(run), "--no-progress")
     assert proc2.returncode == 0, proc2.stderr
-    records = read_metrics(run / "metrics.jsonl")
+    records = read_metrics(run)
     assert len(records) > lines_at_stop
     assert [r["episode"] for r in records] == list(range(len(records)))
     assert json.loads((run / "summary.json").read_text())["world_steps"] >= 6000

@@ -1,4 +1,4 @@
-"""Per-episode training metrics: ``metrics.jsonl`` and the team's TensorBoard scalars.
+"""The team's TensorBoard scalars (``metrics.jsonl`` itself is ``experiment.rundir``'s).
 
 ``metrics.jsonl`` has one JSON object per finished training episode (in the order the worlds
 finished them). Its line count is stored in every checkpoint, so a resumed run first cuts
@@ -13,12 +13,8 @@ the team scalars share, so one TensorBoard run holds everything.
 
 from __future__ import annotations
 
-import json
-import math
 from pathlib import Path
 from typing import Any
-
-import numpy as np
 
 from dronesearch.envs.results import EPISODE_KEYS
 
@@ -33,66 +29,6 @@ TEAM_TAGS = {
     "crashes": "team/crashes",
 }
 """TensorBoard tag of each per-episode team statistic."""
-
-
-def _plain(value: Any) -> Any:
-    """A JSON-ready Python scalar (numpy scalars and bools converted, NaN kept as null)."""
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    if isinstance(value, (int, np.integer)):
-        return int(value)
-    if isinstance(value, (float, np.floating)):
-        f = float(value)
-        return f if math.isfinite(f) else None
-    return value
-
-
-class MetricsLog:
-    """Append-only JSON-lines file of finished episodes, truncatable to a line count."""
-
-    def __init__(self, path: Path, keep_lines: int | None = None) -> None:
-        self.path = path
-        self.lines = 0
-        if keep_lines is None:
-            self.path.write_text("")
-        else:
-            self._truncate(keep_lines)
-        self._fh = self.path.open("a")
-
-    def _truncate(self, keep_lines: int) -> None:
-        """Keep the first ``keep_lines`` lines (those covered by the checkpoint)."""
-        kept: list[str] = []
-        if self.path.exists():
-            with self.path.open() as fh:
-                for line in fh:
-                    if len(kept) == keep_lines:
-                        break
-                    kept.append(line)
-        if len(kept) < keep_lines:
-            raise ValueError(
-                f"{self.path} has {len(kept)} lines but the checkpoint expects {keep_lines}"
-            )
-        self.path.write_text("".join(kept))
-        self.lines = keep_lines
-
-    def write(self, record: dict[str, Any]) -> None:
-        """Append one episode record."""
-        self._fh.write(json.dumps({k: _plain(v) for k, v in record.items()}) + "\n")
-        self.lines += 1
-
-    def flush(self) -> None:
-        """Push written lines to the OS (done before every checkpoint)."""
-        self._fh.flush()
-
-    def close(self) -> None:
-        """Flush and close the file."""
-        self._fh.close()
-
-
-def read_metrics(path: Path) -> list[dict[str, Any]]:
-    """All records of a ``metrics.jsonl`` file."""
-    with path.open() as fh:
-        return [json.loads(line) for line in fh if line.strip()]
 
 
 class TeamBoard:

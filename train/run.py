@@ -34,10 +34,11 @@ from dronesearch.agents.baselines import make_teammates
 from dronesearch.agents.coordinator import Coordinator
 from dronesearch.agents.masked import NonFiniteError
 from dronesearch.experiment import checkpoint as ckpt
-from dronesearch.experiment import rundir
+from dronesearch.experiment import records, rundir
 from dronesearch.experiment.config import ExperimentConfig
 from dronesearch.experiment.errors import TrainingDivergedError, TrainingInterruptedError
-from dronesearch.train.metrics import METRIC_KEYS, MetricsLog, TeamBoard
+from dronesearch.experiment.records import MetricsLog
+from dronesearch.train.metrics import METRIC_KEYS, TeamBoard
 from dronesearch.train.summary import quick_eval
 
 
@@ -169,8 +170,8 @@ class _Trainer:
                 self.run_dir / rundir.CHECKPOINTS, coord.world_steps
             )
         self.coord = coord
-        metrics = MetricsLog(
-            self.run_dir / rundir.METRICS, keep_lines=self.loop.metrics_lines if state else None
+        metrics = rundir.metrics_log(
+            self.run_dir, keep_lines=self.loop.metrics_lines if state else None
         )
         board = None
         if self.tc.tensorboard:
@@ -286,7 +287,7 @@ class _Trainer:
             if self.last_ckpt is not None
             else "no checkpoint had been written yet"
         )
-        rundir.write_json(
+        records.write_json(
             self.run_dir / rundir.SUMMARY,
             {"status": "diverged", "error": str(exc), "run_dir": str(self.run_dir),
              "last_checkpoint": str(self.last_ckpt) if self.last_ckpt else None},
@@ -349,4 +350,4 @@ class _Trainer:
             "final_eval": final_eval,
             "last_checkpoint": str(self.last_ckpt) if self.last_ckpt else None,
         }
-        rundir.write_json(self.run_dir / rundir.SUMMARY, summary)
+        records.write_json(self.run_dir / rundir.SUMMARY, summary)

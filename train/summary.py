@@ -31,7 +31,7 @@ def describe_episodes(stats: dict[str, np.ndarray]) -> dict[str, float]:
 
 def quick_eval(cfg: ExperimentConfig, team: Any) -> dict[str, Any]:
     """Deterministic and stochastic evaluation of ``team`` on fresh paired episodes."""
-    from dronesearch.eval.episodes import play_episodes
+    from dronesearch.agents.rollout import play_episodes
 
     episodes = cfg.train.final_eval_episodes
     result: dict[str, Any] = {"episodes": episodes, "seed": cfg.eval.seed}
