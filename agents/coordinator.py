@@ -2,7 +2,7 @@
 
 ``model.learn()`` owns its environment loop, so independent learners in one shared world need
 a loop of their own. ``Coordinator`` replaces ``OnPolicyAlgorithm.collect_rollouts`` with
-the same call sequence (see ``../shared/SB3_NOTES.md``) run for every model at once:
+the same call sequence (docs/LOCKSTEP.md) run for every model at once:
 
 1. every model proposes actions from its own observations (``policy(obs)`` under
    ``no_grad``, as SB3 does), submitted to its ``DroneVecEnv`` view;

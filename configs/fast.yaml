@@ -4,7 +4,7 @@
 #   2.7x the throughput of 16 worlds and steadier gradients);
 # - training rewards x 0.01 (reported team returns stay in the paper's units): with raw
 #   rewards (+900 per target, -500 per crash) the critic cannot fit returns in the thousands
-#   and the drones collapse into turning in place (see ../shared/SB3_NOTES.md);
+#   and the drones collapse into turning in place (see docs/LOCKSTEP.md);
 # - SB3's learning rate 7e-4 and entropy weight 0.01 (the paper: 1e-4, 0.001);
 # - the `time` feature (battery left): each drone learns a time-keyed sweep;
 # - a budget of 12.5 M world-steps: about 10 minutes on 2 CPU cores.
