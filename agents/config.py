@@ -10,6 +10,8 @@ from __future__ import annotations
 from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
+from stable_baselines3.common.type_aliases import Schedule
+from stable_baselines3.common.utils import LinearSchedule
 
 
 class _Strict(BaseModel):
@@ -45,10 +47,22 @@ class LearnerConfig(_Strict):
     normalize_reward: bool = False
     """Also normalise training rewards by a running return std (as SB3's VecNormalize)."""
     learning_rate: float = Field(1e-4, gt=0.0)
+    """Optimizer step size (at the start of training, with a schedule)."""
+    learning_rate_schedule: Literal["constant", "linear"] = "constant"
+    """``linear``: decays from ``learning_rate`` to ``learning_rate x
+    learning_rate_final_fraction`` over the run's ``train.total_steps`` (SB3's
+    ``LinearSchedule`` on its progress; without a step budget the rate stays constant)."""
+    learning_rate_final_fraction: float = Field(0.0, ge=0.0, le=1.0)
+    """The linear schedule's last learning rate, as a fraction of ``learning_rate``."""
     n_steps: int = Field(32, ge=1)
     gamma: float = Field(0.99, ge=0.0, le=1.0)
     gae_lambda: float = Field(1.0, ge=0.0, le=1.0)
     ent_coef: float = Field(0.001, ge=0.0)
+    """Entropy bonus weight (at the start of training, if ``ent_coef_final`` is set)."""
+    ent_coef_final: float | None = Field(None, ge=0.0)
+    """If set, the entropy weight goes linearly from ``ent_coef`` to this over the run's
+    ``train.total_steps`` (a sharper policy at the end; set by the coordinator before each
+    update, as SB3 has no entropy schedule)."""
     vf_coef: float = Field(1.0, ge=0.0)
     max_grad_norm: float = Field(0.5, gt=0.0)
     normalize_advantage: bool = False
@@ -63,10 +77,24 @@ class LearnerConfig(_Strict):
     """PPO only."""
     policy_kwargs: PolicyKwargs = Field(default_factory=PolicyKwargs)
 
+    def learning_rate_fn(self) -> float | Schedule:
+        """SB3's ``learning_rate`` argument: a number, or a schedule of the progress left."""
+        if self.learning_rate_schedule == "constant":
+            return self.learning_rate
+        end = self.learning_rate * self.learning_rate_final_fraction
+        return LinearSchedule(self.learning_rate, end, end_fraction=1.0)
+
+    def ent_coef_at(self, progress_remaining: float) -> float:
+        """The entropy weight when ``progress_remaining`` (SB3's, 1 -> 0) of training is left."""
+        if self.ent_coef_final is None:
+            return self.ent_coef
+        done = 1.0 - progress_remaining
+        return self.ent_coef + (self.ent_coef_final - self.ent_coef) * done
+
     def sb3_kwargs(self) -> dict[str, Any]:
         """Constructor keyword arguments for the chosen SB3 algorithm (policy_kwargs aside)."""
         common = dict(
-            learning_rate=self.learning_rate,
+            learning_rate=self.learning_rate_fn(),
             n_steps=self.n_steps,
             gamma=self.gamma,
             gae_lambda=self.gae_lambda,

@@ -331,6 +331,8 @@ class Coordinator:
                 dones=model._last_episode_starts,  # type: ignore[arg-type]
             )
             model._update_current_progress_remaining(model.num_timesteps, model._total_timesteps)
+            # SB3 schedules the learning rate itself but has no entropy schedule: set it here.
+            model.ent_coef = self.learner.ent_coef_at(model._current_progress_remaining)
             if self.log_interval and self.iteration % self.log_interval == 0:
                 model.dump_logs(self.iteration)
             try:

@@ -315,3 +315,32 @@ def test_tensorboard_prefixes(tmp_path):
         assert f"drone_{i}/train/value_loss" in tags
         assert f"drone_{i}/time/fps" in tags
     assert all(t.split("/")[0] in {"drone_0", "drone_1", "drone_2"} for t in tags)
+
+
+@pytest.mark.parametrize("sharing", ["independent", "shared"])
+def test_linear_schedules_reach_their_final_values(sharing):
+    """Learning rate (SB3's own schedule) and entropy weight (set by the coordinator) decay
+    linearly over the step budget; with no schedule they stay constant."""
+    total = 4 * 8 * 10  # ten updates of 4 worlds x 8 steps
+    lrn = learner(
+        sharing=sharing,
+        learning_rate_schedule="linear",
+        learning_rate_final_fraction=0.1,
+        ent_coef=0.02,
+        ent_coef_final=0.0,
+    )
+    coord = Coordinator(WORLD, lrn, n_worlds=4, seed=0, total_world_steps=total)
+    rates, ents = [], []
+    for _ in range(10):
+        coord.train_iteration()
+        model = coord._learners[0].model
+        rates.append(model.policy.optimizer.param_groups[0]["lr"])
+        ents.append(model.ent_coef)
+    assert rates == sorted(rates, reverse=True) and ents == sorted(ents, reverse=True)
+    assert rates[0] < 1e-3 and rates[-1] == pytest.approx(1e-4, rel=1e-6)
+    assert ents[-1] == pytest.approx(0.0, abs=1e-12) and ents[0] < 0.02
+
+    flat = Coordinator(WORLD, learner(), n_worlds=4, seed=0, total_world_steps=total)
+    flat.train_iteration()
+    model = flat._learners[0].model
+    assert model.policy.optimizer.param_groups[0]["lr"] == 1e-3 and model.ent_coef == 0.01
