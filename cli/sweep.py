@@ -63,8 +63,8 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     parser.add_argument(
         "--out",
         type=Path,
-        default=Path("sweeps"),
-        help="parent of the sweep folder (default: sweeps/)",
+        default=Path("runs/sweeps"),
+        help="parent of the sweep folder (default: runs/sweeps/)",
     )
     parser.add_argument(
         "--only",
