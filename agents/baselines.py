@@ -20,19 +20,23 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from typing import Literal, get_args
 
 import numpy as np
 
 from dronesearch.agents.config import BaselinesConfig
 from dronesearch.agents.team import DronePolicy, ScriptedTeam
 from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.core import N_ACTIONS
 from dronesearch.envs.observation import feature_index
 
-BASELINES = ("random", "wall_avoiding", "sweep")
-"""Names accepted by ``make_baseline``."""
+BaselineName = Literal["random", "wall_avoiding", "sweep"]
+"""The baselines' names: the one list (configs, ``make_baseline`` and the commands use it)."""
 
-N_ACTIONS = 6
-NORTH, EAST, SOUTH, WEST, YAW_LEFT, YAW_RIGHT = range(6)
+BASELINES: tuple[BaselineName, ...] = get_args(BaselineName)
+"""Names accepted by ``make_baseline``, in order."""
+
+NORTH, EAST, SOUTH, WEST, YAW_LEFT, YAW_RIGHT = range(N_ACTIONS)
 
 
 def _rng(*keys: int) -> np.random.Generator:

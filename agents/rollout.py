@@ -28,6 +28,40 @@ def chunk_seed(seed: int, chunk: int) -> int:
     return int(np.random.SeedSequence([seed, chunk]).generate_state(1, np.uint64)[0])
 
 
+def start_chunk(
+    cfg: WorldConfig, team: TeamPolicy, n_worlds: int, seed: int
+) -> tuple[BatchedSearchWorld, np.ndarray]:
+    """The worlds of one chunk, reset with the chunk's seed, and the team reseeded with it.
+
+    :returns: the batched world (``autoreset=False``, coverage tracked) and its first
+        observations.
+    """
+    sim = BatchedSearchWorld(
+        cfg, n_worlds=n_worlds, seed=seed, autoreset=False, track_coverage=True
+    )
+    reseed = getattr(team, "reseed", None)
+    if callable(reseed):
+        reseed(seed)
+    return sim, sim.reset(seed=seed)
+
+
+def start_episode(
+    cfg: WorldConfig, team: TeamPolicy, episode: int, n_worlds: int, seed: int
+) -> tuple[BatchedSearchWorld, np.ndarray, int]:
+    """Set up the chunk that plays evaluation episode ``episode``, as ``play_episodes`` does.
+
+    :returns: the chunk's world and first observations (see ``start_chunk``) and the index
+        of the episode's world in the chunk.
+    """
+    if episode < 0:
+        raise ValueError(f"episode must be >= 0, got {episode}")
+    if n_worlds < 1:
+        raise ValueError(f"n_worlds must be >= 1, got {n_worlds}")
+    chunk, index = divmod(episode, n_worlds)
+    sim, obs = start_chunk(cfg, team, n_worlds, chunk_seed(seed, chunk))
+    return sim, obs, index
+
+
 def play_episodes(
     world: WorldConfig,
     team: TeamPolicy,
@@ -66,13 +100,8 @@ def _play_chunk(
     seed: int,
     deterministic: bool,
 ) -> dict[str, np.ndarray]:
-    sim = BatchedSearchWorld(
-        cfg, n_worlds=n_worlds, seed=seed, autoreset=False, track_coverage=True
-    )
-    reseed = getattr(team, "reseed", None)
-    if callable(reseed):
-        reseed(seed)
-    obs = sim.reset(seed=seed)
+    """Play one chunk of ``n_worlds`` episodes and keep the first ``keep`` of them."""
+    sim, obs = start_chunk(cfg, team, n_worlds, seed)
     targets = sim.targets[:keep].copy()
     stats: dict[str, np.ndarray] = {}
     episode_start = np.ones(n_worlds, dtype=bool)

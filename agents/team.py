@@ -1,6 +1,6 @@
 """Team policies: one object that acts for all N drones of B worlds at once.
 
-The evaluation (``eval.episodes.play_episodes``) and the renderer only need "observations of
+The evaluation (``agents.rollout.play_episodes``) and the renderer only need "observations of
 every drone in, one action per drone out". A team is either learned (one SB3 policy per drone,
 or one shared policy) or scripted (one ``DronePolicy`` callable per drone, the baselines).
 

@@ -1,6 +1,6 @@
 """``dronesearch eval``: the learned team of a run against the baselines, on paired episodes.
 
-Thin: argument parsing and printing; the work is ``eval.evaluate``.
+Thin: argument parsing and printing; the work is ``eval.evaluate``, the table ``eval.report``.
 """
 
 from __future__ import annotations
@@ -8,7 +8,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from dronesearch.eval.evaluate import POLICIES, evaluate_config, evaluate_run, format_table
+from dronesearch.eval.evaluate import evaluate_config, evaluate_run
+from dronesearch.eval.policies import POLICIES
+from dronesearch.eval.report import format_table
 from dronesearch.experiment.config import add_set_argument, load_config
 from dronesearch.experiment.errors import UserError
 

@@ -2,8 +2,8 @@
 
 Episode ``K`` is the same episode ``dronesearch eval`` plays as episode ``K`` (same seed,
 same batch size), so a row of ``episodes.csv`` can be watched. Frames come from
-``envs.render`` (drones, camera sectors, targets blue until found then red), with the step,
-the targets found and the team return written under the area.
+``envs.render.drawing`` (drones, camera sectors, targets blue until found then red), with the
+step, the targets found and the team return written under the area.
 """
 
 from __future__ import annotations
@@ -14,12 +14,12 @@ from pathlib import Path
 import numpy as np
 
 from dronesearch.agents.baselines import baseline_team
-from dronesearch.agents.rollout import chunk_seed
+from dronesearch.agents.rollout import start_episode
 from dronesearch.agents.team import TeamPolicy
 from dronesearch.cli.eval import positive_int
-from dronesearch.envs.core import BatchedSearchWorld
-from dronesearch.envs.render import render_world, status_line, write_video
-from dronesearch.eval.evaluate import (
+from dronesearch.envs.render.episode import record_episode
+from dronesearch.envs.render.video import write_video
+from dronesearch.eval.policies import (
     POLICIES,
     check_policies,
     load_learned,
@@ -124,31 +124,20 @@ def render_episode(
     max_steps: int | None = None,
     n_worlds: int | None = None,
 ) -> dict[str, object]:
-    """Replay evaluation episode ``episode`` of ``team`` and write its video to ``out``."""
-    n_worlds = n_worlds or cfg.eval.n_worlds
-    chunk, index = divmod(episode, n_worlds)
-    s = chunk_seed(seed, chunk)
-    world = BatchedSearchWorld(cfg.world, n_worlds, seed=s, autoreset=False, track_coverage=True)
-    reseed = getattr(team, "reseed", None)
-    if callable(reseed):
-        reseed(s)
-    obs = world.reset(seed=s)
-    start = np.ones(n_worlds, dtype=bool)
-    frames = [render_world(world, index, scale, coverage, status_line(world, index))]
-    while not world.ended[index] and (max_steps is None or len(frames) <= max_steps):
-        actions = team.act(obs, start, deterministic=deterministic)
-        obs = world.step(actions).obs
-        start[:] = False
-        frames.append(render_world(world, index, scale, coverage, status_line(world, index)))
+    """Replay evaluation episode ``episode`` of ``team`` and write its video to ``out``.
+
+    The episode's chunk is seeded and the team reseeded by ``agents.rollout.start_episode``,
+    as the evaluation does, so the video shows the episode ``dronesearch eval`` scored.
+    """
+    world, obs, index = start_episode(cfg.world, team, episode, n_worlds or cfg.eval.n_worlds, seed)
+
+    def act(obs: np.ndarray, start: np.ndarray) -> np.ndarray:
+        """The team's joint action, deterministic unless sampling was asked for."""
+        return team.act(obs, start, deterministic=deterministic)
+
+    rec = record_episode(world, obs, act, index, scale, coverage, max_steps)
     try:
-        path = write_video(frames, out, fps)
+        path = write_video(rec.frames, out, fps)
     except ValueError as exc:
         raise UserError(str(exc)) from None
-    return {
-        "team_return": float(world.team_return[index]),
-        "targets_found": int(world.found[index].sum()),
-        "steps": int(world.t[index]),
-        "crashes": int(world.crashes[index]),
-        "frames": len(frames),
-        "path": str(path),
-    }
+    return {**rec.stats, "frames": len(rec.frames), "path": str(path)}

@@ -48,8 +48,8 @@ __all__ = [
     "StepResult",
 ]
 
-N_ACTIONS = 6
 ACTION_NAMES = ("north", "east", "south", "west", "yaw_left", "yaw_right")
+N_ACTIONS = len(ACTION_NAMES)
 # Direction of motion of the four move actions, radians from east, counterclockwise.
 MOVE_DIRECTIONS = np.array([np.pi / 2, 0.0, -np.pi / 2, np.pi])
 FLOAT = np.float32
@@ -291,7 +291,7 @@ class BatchedSearchWorld:
         done = terminated | truncated
         if any_true(done):
             idx = np.flatnonzero(done)
-            result.episodes = self._episode_stats(idx)
+            result.episodes = self.episode_stats(idx)
             if self.autoreset:
                 self._reset_worlds(idx)
                 result.obs = final_obs.copy()
@@ -384,7 +384,8 @@ class BatchedSearchWorld:
             world = idx[world]
         self.coverage[world, drone, cell] = True
 
-    def _episode_stats(self, idx: np.ndarray) -> dict[str, np.ndarray]:
+    def episode_stats(self, idx: np.ndarray) -> dict[str, np.ndarray]:
+        """Statistics of the episodes of worlds ``idx`` so far (``StepResult.episodes``)."""
         found = self.found[idx]
         err = np.linalg.norm(self.estimates[idx] - self.targets[idx], axis=-1).astype(np.float64)
         n_found = found.sum(axis=1)

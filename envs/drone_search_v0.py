@@ -34,7 +34,7 @@ from dronesearch.envs.faces import (
     resolve_world_config,
     team_stats,
 )
-from dronesearch.envs.render import EnvRenderer
+from dronesearch.envs.render.viewer import EnvRenderer
 
 
 @fill_shared_docs

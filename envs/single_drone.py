@@ -20,7 +20,7 @@ from dronesearch.envs.faces import (
     resolve_world_config,
     team_stats,
 )
-from dronesearch.envs.render import EnvRenderer
+from dronesearch.envs.render.viewer import EnvRenderer
 
 if TYPE_CHECKING:  # envs.vec_env imports SB3 (and torch); this env must not need them
     from dronesearch.envs.vec_env import TeammatePolicy

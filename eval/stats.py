@@ -1,16 +1,16 @@
 """Statistics of evaluation episodes: per-policy summaries and paired comparisons.
 
-The policies play the same episodes (``eval.episodes``), so a comparison uses the
-per-episode differences: a paired bootstrap confidence interval of the mean difference and
-the Wilcoxon signed-rank test (``scipy.stats.wilcoxon``). Both are exact about what they
-assume: the bootstrap resamples episodes, the Wilcoxon test assumes nothing about the shape
-of the return distribution (team returns are far from normal: clusters at 2700 - 0.3 n,
-1800 - ..., and -1500 for a team that crashed).
+The policies play the same episodes (``agents.rollout.play_episodes``), so a comparison uses
+the per-episode differences: a paired bootstrap confidence interval of the mean difference
+(``scipy.stats.bootstrap``) and the Wilcoxon signed-rank test (``scipy.stats.wilcoxon``).
+Both are exact about what they assume: the bootstrap resamples episodes, the Wilcoxon test
+assumes nothing about the shape of the return distribution (team returns are far from
+normal: clusters at 2700 - 0.3 n, 1800 - ..., and -1500 for a team that crashed). Per-policy
+intervals are scipy's too: Student-t for means, Wilson for the success rate.
 """
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -20,6 +20,8 @@ CONFIDENCE = 0.95
 
 def mean_ci(values: np.ndarray, confidence: float = CONFIDENCE) -> dict[str, float]:
     """Mean, sample std and Student-t confidence interval of the mean (NaNs dropped).
+
+    The interval is ``scipy.stats.ttest_1samp(...).confidence_interval``.
 
     :returns: ``mean``, ``std``, ``ci_low``, ``ci_high``, ``n``; NaN where undefined (no
         values, or one value for the std and interval).
@@ -36,21 +38,29 @@ def mean_ci(values: np.ndarray, confidence: float = CONFIDENCE) -> dict[str, flo
     if n == 1:
         return {"mean": mean, "std": float("nan"), "ci_low": mean, "ci_high": mean, "n": 1}
     std = float(v.std(ddof=1))
-    half = float(sps.t.ppf(0.5 + confidence / 2, n - 1)) * std / math.sqrt(n)
-    return {"mean": mean, "std": std, "ci_low": mean - half, "ci_high": mean + half, "n": n}
+    if std == 0.0:  # e.g. no crashes in any episode; scipy would warn of precision loss
+        return {"mean": mean, "std": 0.0, "ci_low": mean, "ci_high": mean, "n": n}
+    ci = sps.ttest_1samp(v, 0.0).confidence_interval(confidence)
+    return {"mean": mean, "std": std, "ci_low": float(ci.low), "ci_high": float(ci.high), "n": n}
 
 
 def wilson_ci(successes: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """Wilson score interval of a proportion (sensible at 0 % and 100 %)."""
+    """Wilson score interval of a proportion (sensible at 0 % and 100 %); NaNs if ``n == 0``.
+
+    ``scipy.stats.binomtest(...).proportion_ci(method="wilson")``, without continuity
+    correction.
+    """
     from scipy import stats as sps
 
     if n == 0:
         return float("nan"), float("nan")
-    z = float(sps.norm.ppf(0.5 + confidence / 2))
-    p = successes / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return max(0.0, centre - half), min(1.0, centre + half)
+    ci = sps.binomtest(successes, n).proportion_ci(confidence, method="wilson")
+    return float(ci.low), float(ci.high)
+
+
+def _mean_diff(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray:
+    """The statistic of ``paired_bootstrap``: ``mean(a - b)`` along ``axis`` (vectorised)."""
+    return np.asarray(np.mean(a - b, axis=axis))
 
 
 def paired_bootstrap(
@@ -60,17 +70,32 @@ def paired_bootstrap(
     seed: int = 0,
     confidence: float = CONFIDENCE,
 ) -> dict[str, float]:
-    """Percentile bootstrap CI of ``mean(a - b)`` resampling episodes (pairs kept together)."""
+    """Percentile bootstrap CI of ``mean(a - b)`` resampling episodes (pairs kept together).
+
+    ``scipy.stats.bootstrap(paired=True, method="percentile")`` from a generator seeded with
+    ``seed``, so the interval is reproducible.
+    """
+    from scipy import stats as sps
+
     a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
     if a.shape != b.shape or a.ndim != 1 or a.size == 0:
         raise ValueError(f"paired samples must be 1-D of one length, got {a.shape}, {b.shape}")
-    diff = a - b
-    rng = np.random.default_rng(seed)
-    idx = rng.integers(0, diff.size, size=(n_boot, diff.size))
-    means = diff[idx].mean(axis=1)
-    alpha = (1 - confidence) / 2
-    low, high = np.quantile(means, [alpha, 1 - alpha])
-    return {"mean_diff": float(diff.mean()), "ci_low": float(low), "ci_high": float(high)}
+    mean_diff = float(np.mean(a - b))
+    if a.size == 1:  # one pair: every resample is that pair (scipy needs two observations)
+        return {"mean_diff": mean_diff, "ci_low": mean_diff, "ci_high": mean_diff}
+    res = sps.bootstrap(
+        (a, b),
+        _mean_diff,
+        paired=True,
+        vectorized=True,
+        n_resamples=n_boot,
+        batch=1000,  # bounds memory to 1000 x n indices; same draws as one big batch
+        confidence_level=confidence,
+        method="percentile",
+        rng=np.random.default_rng(seed),
+    )
+    ci = res.confidence_interval
+    return {"mean_diff": mean_diff, "ci_low": float(ci.low), "ci_high": float(ci.high)}
 
 
 def wilcoxon_p(a: np.ndarray, b: np.ndarray) -> float:

@@ -6,11 +6,14 @@ They live in the experiment layer (not in ``train``/``eval``) because the compos
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Literal, get_args
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-TeammateName = Literal["random", "wall_avoiding", "sweep"]
+from dronesearch.agents.baselines import BaselineName
+
+TeammateName = BaselineName
+"""A fixed teammate is one of the baselines (``agents.baselines``)."""
 
 
 class TrainConfig(BaseModel):
@@ -48,7 +51,9 @@ class TrainConfig(BaseModel):
         return self
 
 
-PolicyName = Literal["learned", "random", "wall_avoiding", "sweep"]
+PolicyName = Literal["learned", BaselineName]
+"""A policy ``dronesearch eval`` plays: the run's learned team or a baseline (a nested
+``Literal`` flattens, so a bad name gets one error listing every name)."""
 
 
 class EvalConfig(BaseModel):
@@ -65,5 +70,5 @@ class EvalConfig(BaseModel):
     seed: int = 12345
     """Seed of the evaluation episodes (separate from the training seed)."""
     policies: list[PolicyName] = Field(
-        default_factory=lambda: list[PolicyName](["learned", "random", "wall_avoiding", "sweep"])
+        default_factory=lambda: list[PolicyName](get_args(PolicyName))
     )

@@ -22,8 +22,6 @@ that fails is recorded and does not stop the others. The trial function is injec
 from __future__ import annotations
 
 import functools
-import json
-import os
 import shutil
 import time
 import traceback
@@ -32,8 +30,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from dronesearch.experiment.config import ExperimentConfig, diff_key_paths
 from dronesearch.experiment import records, rundir
+from dronesearch.experiment.config import ExperimentConfig, diff_key_paths
 from dronesearch.experiment.errors import UserError
 from dronesearch.sweeps.backends import Backend
 from dronesearch.sweeps.layout import (
@@ -45,7 +43,6 @@ from dronesearch.sweeps.layout import (
     TRIALS_DIR,
 )
 from dronesearch.sweeps.spec import Sweep
-
 
 FINAL_FRACTION = 0.1
 """``final_train_return`` averages the team return of the last 10% of training episodes."""
@@ -224,7 +221,7 @@ def record_failure(
 
 def train_and_evaluate(task: TrialTask) -> dict[str, Any]:
     """The real trial: train (or resume, or reuse a finished run), then evaluate."""
-    from dronesearch.train.run import resume_run, train_run  # lazy import: heavy imports, worker only
+    from dronesearch.train.run import resume_run, train_run  # lazy: heavy imports, worker only
 
     cfg = ExperimentConfig.model_validate(task.config)
     run_dir = task.trial_dir / RUN_DIR

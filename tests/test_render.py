@@ -12,10 +12,12 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
-from dronesearch.envs import render
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import BatchedSearchWorld
-from dronesearch.envs.render import render_world, status_line, write_episode_video, write_video
+from dronesearch.envs.render import drawing
+from dronesearch.envs.render.drawing import render_world, status_line
+from dronesearch.envs.render.episode import record_episode, write_episode_video
+from dronesearch.envs.render.video import write_video
 
 ROOT = Path(__file__).resolve().parents[1]
 S = 10.0  # px per metre in these tests
@@ -48,7 +50,7 @@ def test_frame_shape_dtype_and_caption_row():
     assert frame.shape == (450 + 2 * PAD, 600 + 2 * PAD, 3)
     captioned = render_world(world, scale_px_per_m=S, caption=status_line(world))
     assert captioned.shape[1] == frame.shape[1] and captioned.shape[0] > frame.shape[0]
-    assert render_world(world).shape[1] == render.FIT_PX + 2 * PAD  # default: fit 480 px
+    assert render_world(world).shape[1] == drawing.FIT_PX + 2 * PAD  # default: fit 480 px
     with pytest.raises(ValueError, match="index"):
         render_world(world, index=1)
 
@@ -58,17 +60,17 @@ def test_legend_colours_and_north_up():
     world.pos[0] = [[30.0, 20.0], [10.0, 20.0]]
     world.targets[0] = [[5.0, 40.0], [50.0, 5.0]]  # north-west and south-east
     frame = render_world(world, scale_px_per_m=S)
-    assert near(frame, pixel(world, 30.0, 20.0), render.GREEN)
-    assert near(frame, pixel(world, 5.0, 40.0), render.BLUE)
-    assert near(frame, pixel(world, 50.0, 5.0), render.BLUE)
+    assert near(frame, pixel(world, 30.0, 20.0), drawing.GREEN)
+    assert near(frame, pixel(world, 5.0, 40.0), drawing.BLUE)
+    assert near(frame, pixel(world, 50.0, 5.0), drawing.BLUE)
     assert pixel(world, 5.0, 40.0)[0] < frame.shape[0] / 2  # north is up
-    assert count(frame, render.RED) == 0 and count(frame, render.BLACK) > 0  # boundary only
+    assert count(frame, drawing.RED) == 0 and count(frame, drawing.BLACK) > 0  # boundary only
 
     world.found[0, 0] = True
     frame = render_world(world, scale_px_per_m=S)
-    assert near(frame, pixel(world, 5.0, 40.0), render.RED)
-    assert not near(frame, pixel(world, 5.0, 40.0), render.BLUE)
-    assert near(frame, pixel(world, 50.0, 5.0), render.BLUE)
+    assert near(frame, pixel(world, 5.0, 40.0), drawing.RED)
+    assert not near(frame, pixel(world, 5.0, 40.0), drawing.BLUE)
+    assert near(frame, pixel(world, 50.0, 5.0), drawing.BLUE)
 
 
 def test_crashed_drone_is_a_black_square_and_loses_its_cross_and_camera():
@@ -81,10 +83,10 @@ def test_crashed_drone_is_a_black_square_and_loses_its_cross_and_camera():
     world.step(np.array([[2, 4]]))
     assert not world.operative[0, 0] and world.operative[0, 1]
     crashed = render_world(world, scale_px_per_m=S)
-    assert count(crashed, render.GREEN) < count(flying, render.GREEN)
-    assert count(crashed, render.GREEN) > 0  # drone_1 still flies
+    assert count(crashed, drawing.GREEN) < count(flying, drawing.GREEN)
+    assert count(crashed, drawing.GREEN) > 0  # drone_1 still flies
     row, col = pixel(world, *np.clip(world.pos[0, 0], 0.0, [60.0, 45.0]))
-    assert near(crashed, (row, col), render.BLACK, r=1)
+    assert near(crashed, (row, col), drawing.BLACK, r=1)
     yellowish = lambda f: int(((f[..., 0] > 240) & (f[..., 2] < 200)).sum())  # noqa: E731
     assert 0 < yellowish(crashed) < yellowish(flying)
 
@@ -105,7 +107,7 @@ def test_motion_arrow_drawn_only_while_moving():
     hovering = render_world(world, scale_px_per_m=S)
     world.step(np.array([[1]]))  # east
     moving = render_world(world, scale_px_per_m=S)
-    assert count(hovering, render.ARROW) == 0 < count(moving, render.ARROW)
+    assert count(hovering, drawing.ARROW) == 0 < count(moving, drawing.ARROW)
 
 
 def test_gif_written_with_every_frame(tmp_path):
@@ -141,6 +143,21 @@ def test_write_episode_video_matches_the_episode(tmp_path):
     assert iio.imread(stats["path"], index=None).shape[0] == stats["frames"]
     again = write_episode_video(cfg, hover, tmp_path / "ep2.gif", seed=0)
     assert again["team_return"] == stats["team_return"]
+
+
+def test_record_episode_stops_at_max_steps_and_needs_frozen_worlds():
+    world = make_world(max_steps=25)
+    starts = []
+
+    def hover(obs, start):
+        starts.append(start.copy())
+        return np.full(obs.shape[:2], 4)
+
+    rec = record_episode(world, world.reset(seed=0), hover, max_steps=3)
+    assert len(rec.frames) == 4 and not rec.ended and rec.stats["steps"] == 3
+    assert [s.tolist() for s in starts] == [[True], [False], [False]]
+    with pytest.raises(ValueError, match="autoreset"):
+        record_episode(BatchedSearchWorld(WorldConfig()), np.zeros(1), hover)
 
 
 def demo(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:

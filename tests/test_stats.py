@@ -32,6 +32,17 @@ def test_mean_ci_drops_nan_and_handles_tiny_samples():
     one = mean_ci(np.array([7.0]))
     assert one["mean"] == 7.0 and math.isnan(one["std"]) and one["n"] == 1
     assert math.isnan(mean_ci(np.array([np.nan]))["mean"])
+    zero = mean_ci(np.zeros(20))  # e.g. no crashes: a zero-width interval, no scipy warning
+    assert zero == {"mean": 0.0, "std": 0.0, "ci_low": 0.0, "ci_high": 0.0, "n": 20}
+
+
+def test_mean_ci_is_the_student_t_interval():
+    v = np.random.default_rng(2).normal(50.0, 20.0, 300)
+    r = mean_ci(v)
+    half = 1.967929669 * v.std(ddof=1) / math.sqrt(v.size)  # t(0.975, 299)
+    assert r["ci_low"] == pytest.approx(v.mean() - half) and r["ci_high"] == pytest.approx(
+        v.mean() + half
+    )
 
 
 def test_wilson_interval_known_values():
@@ -39,6 +50,18 @@ def test_wilson_interval_known_values():
     assert lo == pytest.approx(0.2366, abs=1e-4) and hi == pytest.approx(0.7634, abs=1e-4)
     lo, hi = wilson_ci(10, 10)
     assert hi == pytest.approx(1.0) and lo == pytest.approx(0.7225, abs=1e-4)
+    assert all(math.isnan(x) for x in wilson_ci(0, 0))
+
+
+@pytest.mark.parametrize(("k", "n"), [(0, 10), (3, 7), (37, 500), (499, 500)])
+def test_wilson_interval_is_the_score_formula(k, n):
+    z = 1.959963984540054  # norm.ppf(0.975)
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    lo, hi = wilson_ci(k, n)
+    assert lo == pytest.approx(max(0.0, centre - half), abs=1e-12)
+    assert hi == pytest.approx(min(1.0, centre + half), abs=1e-12)
 
 
 def test_paired_bootstrap():
@@ -51,6 +74,18 @@ def test_paired_bootstrap():
     # the mean difference is 0.5 + mean(noise); its standard error is about 1 / sqrt(400)
     assert r["ci_low"] < r["mean_diff"] < r["ci_high"]
     assert r["ci_high"] - r["ci_low"] == pytest.approx(2 * 1.96 / 20, rel=0.15)
+    # the percentile interval of a mean is close to mean +/- 1.96 sd / sqrt(n) (sd with ddof=0)
+    half = 1.96 * noise.std() / math.sqrt(noise.size)
+    assert r["ci_low"] == pytest.approx(r["mean_diff"] - half, abs=0.1 * half)
+    assert r["ci_high"] == pytest.approx(r["mean_diff"] + half, abs=0.1 * half)
+    assert paired_bootstrap(a.repeat(8) + noise, a.repeat(8), seed=3) == paired_bootstrap(
+        a.repeat(8) + noise, a.repeat(8), seed=3
+    )  # seeded: the same interval every time
+    assert paired_bootstrap(np.array([2.0]), np.array([1.0])) == {
+        "mean_diff": 1.0,
+        "ci_low": 1.0,
+        "ci_high": 1.0,
+    }
     with pytest.raises(ValueError):
         paired_bootstrap(np.zeros(3), np.zeros(4))
 

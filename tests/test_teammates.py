@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from dronesearch.agents.team import MixedTeam
-from dronesearch.eval.evaluate import evaluate_run, load_learned
+from dronesearch.eval.evaluate import evaluate_run
+from dronesearch.eval.policies import load_learned
 from dronesearch.experiment.config import load_config
 from dronesearch.experiment.errors import ConfigError
 from dronesearch.train.run import train_run

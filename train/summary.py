@@ -1,7 +1,7 @@
 """End-of-training summary: totals, throughput and a quick evaluation of the trained team.
 
 The quick evaluation plays ``train.final_eval_episodes`` fresh episodes (seeded from
-``eval.seed``, so never the training layouts) with ``eval.episodes.play_episodes``, once
+``eval.seed``, so never the training layouts) with ``agents.rollout.play_episodes``, once
 with greedy (deterministic) and once with sampled (stochastic) actions. The full
 comparison against the baselines is ``dronesearch eval RUN``.
 """

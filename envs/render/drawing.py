@@ -1,4 +1,4 @@
-"""Frames of the search world in the paper's legend, the ``human`` viewer and video files.
+"""Draw a frame of the search world in the paper's legend.
 
 Legend (as the figures of Yehoshua et al.): a flying drone is a green cross, an inoperative
 one a black square; its camera footprint is a semi-transparent yellow sector (field of view
@@ -14,15 +14,12 @@ an episode costs little next to stepping it.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
-from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
 if TYPE_CHECKING:
-    from dronesearch.envs.config import WorldConfig
     from dronesearch.envs.core import BatchedSearchWorld
 
 FIT_PX = 480
@@ -40,10 +37,6 @@ COVERAGE_RGBA = (120, 120, 120, 60)
 ARROW = (30, 90, 230)
 
 _PAD_PX = 12
-_NON_INTERACTIVE = {"agg", "pdf", "ps", "svg", "pgf", "cairo", "template"}
-
-JointPolicy = Callable[[np.ndarray, np.ndarray], np.ndarray]
-"""A policy for the whole team: (obs (B, N, D), episode_start (B,)) -> actions (B, N)."""
 
 
 def status_line(world: BatchedSearchWorld, index: int = 0) -> str:
@@ -56,6 +49,7 @@ def status_line(world: BatchedSearchWorld, index: int = 0) -> str:
 
 
 def _font(size_px: int) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
+    """Pillow's default font at ``size_px`` pixels (its fixed bitmap font without FreeType)."""
     try:
         return ImageFont.load_default(size=size_px)
     except (TypeError, OSError):  # Pillow built without FreeType: fixed bitmap font
@@ -96,6 +90,7 @@ def render_world(
     height = math.ceil(area_h) + 2 * _PAD_PX + text_h
 
     def px(x: float, y: float) -> tuple[float, float]:
+        """Image coordinates of a world point (metres, y north)."""
         return _PAD_PX + x * s, _PAD_PX + (cfg.area_height_m - y) * s
 
     base = Image.new("RGB", (width, height), WHITE)
@@ -184,161 +179,3 @@ def _arrow(
     left = (end[0] - head * (dx + 0.5 * dy), end[1] - head * (dy - 0.5 * dx))
     right = (end[0] - head * (dx - 0.5 * dy), end[1] - head * (dy + 0.5 * dx))
     draw.polygon((end, left, right), fill=colour)
-
-
-class HumanViewer:
-    """Shows frames in a matplotlib window without blocking (``render_mode="human"``).
-
-    Under a non-interactive backend (Agg, as on a machine without a screen) the frame is drawn
-    on the figure's canvas but nothing is shown and nothing waits, so scripts and tests run.
-    """
-
-    def __init__(self, fps: float, title: str = "drone search") -> None:
-        self.fps = fps
-        self.title = title
-        self._fig: Any = None
-        self._image: Any = None
-
-    def show(self, frame: np.ndarray) -> None:
-        """Display one (H, W, 3) frame and let the GUI event loop run for one frame period."""
-        import matplotlib.pyplot as plt  # imported lazily: only human mode needs pyplot
-
-        if self._fig is None or not plt.fignum_exists(self._fig.number):
-            self._fig, ax = plt.subplots()  # a new figure per viewer, never a shared one
-            if self._fig.canvas.manager is not None:
-                self._fig.canvas.manager.set_window_title(self.title)
-            ax.set_axis_off()
-            self._image = ax.imshow(frame)
-            self._fig.tight_layout()
-        else:
-            self._image.set_data(frame)
-        if plt.get_backend().lower() in _NON_INTERACTIVE:
-            self._fig.canvas.draw()
-        else:
-            plt.pause(1.0 / self.fps)
-
-    def close(self) -> None:
-        """Close the window, if one was opened."""
-        if self._fig is not None:
-            import matplotlib.pyplot as plt
-
-            plt.close(self._fig)
-            self._fig = None
-
-
-class EnvRenderer:
-    """``render()`` and ``close()`` of the env faces, for world 0 of a batched world.
-
-    ``rgb_array`` returns the frame; ``human`` shows it in a ``HumanViewer`` window opened on
-    first use; no mode renders nothing.
-    """
-
-    def __init__(
-        self,
-        mode: str | None,
-        fps: float,
-        title: str,
-        scale_px_per_m: float | None = None,
-        show_coverage: bool = False,
-    ) -> None:
-        self.mode, self.fps, self.title = mode, fps, title
-        self.scale_px_per_m, self.show_coverage = scale_px_per_m, show_coverage
-        self._viewer: HumanViewer | None = None
-
-    def render(self, world: BatchedSearchWorld) -> np.ndarray | None:
-        """A frame (``rgb_array``), a window update (``human``), or None without a mode."""
-        if self.mode is None:
-            return None
-        frame = render_world(world, 0, self.scale_px_per_m, self.show_coverage, status_line(world))
-        if self.mode == "rgb_array":
-            return frame
-        if self._viewer is None:
-            self._viewer = HumanViewer(self.fps, self.title)
-        self._viewer.show(frame)
-        return None
-
-    def close(self) -> None:
-        """Close the human-mode window, if any."""
-        if self._viewer is not None:
-            self._viewer.close()
-            self._viewer = None
-
-
-def write_video(
-    frames: Sequence[np.ndarray] | np.ndarray, path: str | Path, fps: float = 10.0
-) -> Path:
-    """Write frames (each (H, W, 3) uint8) as an animated ``.gif`` or an ``.mp4`` video.
-
-    GIFs are written with Pillow (no extra dependency; consecutive identical frames are merged
-    by the GIF encoder, so a changing caption keeps one frame per step). MP4 needs the
-    ``imageio-ffmpeg`` package (``pip install 'dronesearch[video]'``).
-
-    :raises ValueError: no frames, an unknown suffix, or ``.mp4`` without imageio-ffmpeg.
-    """
-    import imageio.v3 as iio
-
-    out = Path(path)
-    if len(frames) == 0:
-        raise ValueError("write_video needs at least one frame")
-    if fps <= 0:
-        raise ValueError(f"fps must be > 0, got {fps}")
-    suffix = out.suffix.lower()
-    if suffix not in (".gif", ".mp4"):
-        raise ValueError(f"video path must end in .gif or .mp4, got {str(out)!r}")
-    stack = np.stack([np.asarray(f, dtype=np.uint8) for f in frames])
-    if suffix == ".mp4":
-        try:
-            import imageio_ffmpeg  # noqa: F401
-        except ImportError:
-            raise ValueError(
-                f"writing {out.name} needs imageio-ffmpeg: `pip install 'dronesearch[video]'` "
-                "(or `pip install imageio-ffmpeg`), or write a .gif instead"
-            ) from None
-        # H.264 wants sides divisible by 16; pad with white instead of letting ffmpeg rescale.
-        _, h, w, _ = stack.shape
-        ph, pw = -h % 16, -w % 16
-        if ph or pw:
-            stack = np.pad(stack, ((0, 0), (0, ph), (0, pw), (0, 0)), constant_values=255)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        iio.imwrite(out, stack, plugin="FFMPEG", fps=fps)
-        return out
-    out.parent.mkdir(parents=True, exist_ok=True)
-    iio.imwrite(out, stack, plugin="pillow", duration=round(1000.0 / fps), loop=0)
-    return out
-
-
-def write_episode_video(
-    cfg: WorldConfig,
-    policy_fn: JointPolicy,
-    out: str | Path,
-    seed: int | None = 0,
-    fps: float = 10.0,
-    scale_px_per_m: float | None = None,
-    show_coverage: bool = True,
-) -> dict[str, Any]:
-    """Play one episode of ``policy_fn`` in a fresh world and write it as a video.
-
-    :param cfg: the world configuration.
-    :param policy_fn: the team's policy, (obs (1, N, D), episode_start (1,)) -> actions (1, N).
-    :param out: the video path (``.gif``, or ``.mp4`` with imageio-ffmpeg).
-    :param seed: the world's seed (the same seed replays the same layout and noise).
-    :param fps: frames per second of the video (one frame per step, plus the start).
-    :param scale_px_per_m: drawing scale (None: fit to ``FIT_PX``).
-    :param show_coverage: shade the team's swept cells.
-    :returns: the episode's statistics (``envs.core.EPISODE_KEYS``), ``frames`` and ``path``.
-    """
-    from dronesearch.envs.core import EPISODE_KEYS, BatchedSearchWorld
-
-    world = BatchedSearchWorld(cfg, n_worlds=1, seed=seed, autoreset=False, track_coverage=True)
-    obs = world.reset(seed=seed)
-    start = np.ones(1, dtype=bool)
-    frames = [render_world(world, 0, scale_px_per_m, show_coverage, status_line(world))]
-    stats: dict[str, Any] = {}
-    while not stats:
-        result = world.step(np.asarray(policy_fn(obs, start)).reshape(1, world.n_drones))
-        obs, start = result.obs, result.done.copy()
-        frames.append(render_world(world, 0, scale_px_per_m, show_coverage, status_line(world)))
-        if result.episodes:
-            stats = {k: result.episodes[k][0].item() for k in EPISODE_KEYS}
-    path = write_video(frames, out, fps)
-    return {**stats, "frames": len(frames), "path": str(path)}
