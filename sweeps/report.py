@@ -4,8 +4,8 @@
 wall time of the trial's last attempt, training wall time and world-steps (over every start
 and resume), episodes trained, final training return, then every scalar of the evaluation
 summary as ``eval.<policy>.<metric>``, and the error of a failed trial. ``summary.json``
-holds the same rows plus ``groups``: mean, std (sample, ddof=1) and count over the seeds of
-each grid point, for every numeric column, over the trials with status ok.
+holds the same rows plus ``groups``: mean, std (sample, ddof=1), interquartile mean with its
+bootstrap CI (``iqm_with_ci``) and count over the seeds of each grid point, for every numeric column, over the trials with status ok.
 
 ``returns.png``: per grid point, mean +/- std over seeds of the learned team's evaluation
 return, the baselines' and the final training return; crosses mark the paper's figures
@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from scipy import stats
 
 from dronesearch.experiment.records import write_json
 from dronesearch.experiment.rundir import read_metrics
@@ -105,9 +106,34 @@ def group_rows(rows: list[dict[str, Any]], keys: list[str]) -> list[dict[str, An
             if all(_is_number(v) for v in values):
                 arr = np.asarray(values, dtype=float)
                 std = float(arr.std(ddof=1)) if len(arr) > 1 else 0.0
-                group[name] = {"mean": float(arr.mean()), "std": std}
+                group[name] = {"mean": float(arr.mean()), "std": std, **iqm_with_ci(arr)}
         groups.append(group)
     return groups
+
+
+def iqm_with_ci(values: np.ndarray, seed: int = 0) -> dict[str, float | None]:
+    """Interquartile mean over seeds and its 95% bootstrap CI (as rliable reports them).
+
+    The IQM (mean of the middle 50%, ``scipy.stats.trim_mean(x, 0.25)``) is robust to one
+    outlying seed, as Agarwal et al. (2021) recommend for few runs. With one task the
+    stratified bootstrap over runs is the plain percentile bootstrap. rliable itself is not
+    used: its pinned ``arch<8`` fails to import beside current pandas.
+    """
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        return {"iqm": None, "iqm_ci_low": None, "iqm_ci_high": None}
+    iqm = float(stats.trim_mean(values, 0.25))
+    if values.size < 2 or np.ptp(values) == 0:
+        return {"iqm": iqm, "iqm_ci_low": iqm, "iqm_ci_high": iqm}
+    res = stats.bootstrap(
+        (values,),
+        lambda x, axis: stats.trim_mean(x, 0.25, axis=axis),
+        n_resamples=2000,
+        method="percentile",
+        rng=np.random.default_rng(seed),
+    )
+    ci = res.confidence_interval
+    return {"iqm": iqm, "iqm_ci_low": float(ci.low), "iqm_ci_high": float(ci.high)}
 
 
 def return_metric(flat: dict[str, Any], policy: str) -> str | None:

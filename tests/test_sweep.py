@@ -235,6 +235,7 @@ def test_summary_aggregates_over_seeds_and_plots(tmp_path):
         assert group["final_train_return"]["mean"] == pytest.approx(np.mean(finals))
         assert group["final_train_return"]["std"] == pytest.approx(np.std(finals, ddof=1))
         assert group["eval.learned.team_return.mean"]["mean"] == pytest.approx(np.mean(learned))
+        assert group["eval.learned.team_return.mean"]["iqm"] == pytest.approx(np.mean(learned))
     assert (sweep_dir / "sweep.yaml").read_text() == path.read_text()
     for png in ("returns.png", "learning_curves.png"):
         assert (sweep_dir / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -367,3 +368,17 @@ def test_paper_figure_sweeps_match_the_paper_set_up():
         for t in load_sweep(SWEEPS / "features.yaml").trials
     }
     assert feats == {("paper",), ("paper", "time"), ("paper", "time", "coverage")}
+
+
+def test_iqm_over_seeds_drops_the_outlying_quarters():
+    from dronesearch.sweeps.report import iqm_with_ci
+
+    seeds = [2600.0, 2650.0, 1400.0, 2655.0, 2640.0, 2630.0, 2645.0, 2000.0]
+    out = iqm_with_ci(np.array(seeds))
+    middle = sorted(seeds)[2:6]
+    assert out["iqm"] == pytest.approx(np.mean(middle))
+    assert out["iqm_ci_low"] <= out["iqm"] <= out["iqm_ci_high"]
+    assert out == iqm_with_ci(
+        np.array([2600.0, 2650.0, 1400.0, 2655.0, 2640.0, 2630.0, 2645.0, 2000.0])
+    )
+    assert iqm_with_ci(np.array([np.nan]))["iqm"] is None
