@@ -5,7 +5,8 @@ wall time of the trial's last attempt, training wall time and world-steps (over 
 and resume), episodes trained, final training return, then every scalar of the evaluation
 summary as ``eval.<policy>.<metric>``, and the error of a failed trial. ``summary.json``
 holds the same rows plus ``groups``: mean, std (sample, ddof=1), interquartile mean with its
-bootstrap CI (``iqm_with_ci``) and count over the seeds of each grid point, for every numeric column, over the trials with status ok.
+bootstrap CI (``iqm_with_ci``) and count over the seeds of each grid point, for every
+numeric column, over the trials with status ok.
 
 ``returns.png``: per grid point, mean +/- std over seeds of the learned team's evaluation
 return, the baselines' and the final training return; crosses mark the paper's figures
