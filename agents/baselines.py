@@ -9,7 +9,11 @@ features only (by name, through ``envs.observation.feature_index``).
 * ``wall_avoiding``: the paper's "collision-free" policy: random, except that when the
   nearest wall is closer than ``wall_margin_m`` the drone takes the move pointing away from
   that wall. The authors' simulator mapped two of the four walls to the wrong action; this
-  one is right for all four.
+  one is right for all four. With the original's 1 m margin it still crashes (about 1.1
+  times per episode in the paper's world): speed noise carries a drone past a 1 m margin in
+  one 1 m step.
+* ``wall_avoiding_safe``: the same policy with the margin computed from the world config
+  (``safe_wall_margin_m``): collision-free under the configured noise.
 * ``sweep``: a scripted, coordinated lawnmower (not in the paper). The area is split into one
   band per drone along its long side; each band is swept in passes with the camera turned
   perpendicular to the motion. It knows its drone index and the team size, which learners do
@@ -30,7 +34,7 @@ from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import N_ACTIONS
 from dronesearch.envs.observation import feature_index
 
-BaselineName = Literal["random", "wall_avoiding", "sweep"]
+BaselineName = Literal["random", "wall_avoiding", "wall_avoiding_safe", "sweep"]
 """The baselines' names: the one list (configs, ``make_baseline`` and the commands use it)."""
 
 BASELINES: tuple[BaselineName, ...] = get_args(BaselineName)
@@ -268,6 +272,21 @@ class SweepPolicy:
         return NORTH if sign > 0 else SOUTH
 
 
+def safe_wall_margin_m(world: WorldConfig, sigmas: float) -> float:
+    """The ``wall_avoiding_safe`` margin: no move from this far out can cross a wall.
+
+    A move covers ``max(speed + e, 0) x dt`` metres with speed noise ``e ~ N(0, speed_std)``,
+    in a direction perturbed by the heading noise; its component toward any wall is at most
+    its length (heading noise only turns a step away from the wall's normal, shortening it).
+    So a random move from at least ``dt x (speed + sigmas x speed_std)`` from every wall
+    crashes only if the speed noise exceeds ``sigmas`` standard deviations, and the away-move
+    taken closer in leaves the nearest wall (as long as the heading noise stays below 90
+    degrees). The paper's world (1 m/s, std 0.1 m/s, 1 s steps) with the default 6 sigmas
+    gives 1.6 m; without speed noise it is one step, the original's 1 m.
+    """
+    return world.dt_s * (world.speed_mps + sigmas * world.noise.speed_std_mps)
+
+
 def make_baseline(
     name: str, world: WorldConfig, params: BaselinesConfig, drone: int, seed: int
 ) -> DronePolicy:
@@ -277,6 +296,15 @@ def make_baseline(
         policy = RandomPolicy(world, seed, drone)
     elif name == "wall_avoiding":
         policy = WallAvoidingPolicy(world, params.wall_margin_m, seed, drone)
+    elif name == "wall_avoiding_safe":
+        margin = safe_wall_margin_m(world, params.safe_wall_sigmas)
+        cap = world.observation.wall_distance_cap_m
+        if margin >= cap:
+            raise ValueError(
+                f"wall_avoiding_safe needs a margin of {margin:.3g} m, but the observation caps "
+                f"wall distances at {cap:.3g} m; raise world.observation.wall_distance_cap_m"
+            )
+        policy = WallAvoidingPolicy(world, margin, seed, drone)
     elif name == "sweep":
         policy = SweepPolicy(world, params, drone, world.n_drones)
     else:

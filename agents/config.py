@@ -7,22 +7,33 @@ set in the YAML (or given a default here) are passed on.
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError, model_validator
 from stable_baselines3.common.type_aliases import Schedule
 from stable_baselines3.common.utils import LinearSchedule
+
+OptimizerName = Literal["rmsprop", "adam", "sgd"]
+"""A2C's optimizer choices (``LearnerConfig.optimizer``)."""
+LossReduction = Literal["mean", "sum"]
+"""How A2C's update reduces its per-sample loss terms (``LearnerConfig.loss_reduction``)."""
+
+_BOOL = TypeAdapter(bool)
 
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", validate_assignment=True)
 
 
+LayerWidth = Annotated[int, Field(ge=1, le=4096)]
+"""Units in one hidden layer."""
+
+
 class NetArch(_Strict):
     """Separate actor (``pi``) and critic (``vf``) hidden layers."""
 
-    pi: list[int] = Field(default_factory=lambda: [200, 100])
-    vf: list[int] = Field(default_factory=lambda: [200, 100])
+    pi: list[LayerWidth] = Field(default_factory=lambda: [200, 100], max_length=16)
+    vf: list[LayerWidth] = Field(default_factory=lambda: [200, 100], max_length=16)
 
 
 class PolicyKwargs(_Strict):
@@ -32,6 +43,9 @@ class PolicyKwargs(_Strict):
     activation_fn: Literal["relu", "tanh"] = "relu"
     """Hidden activation; the paper uses ReLU (SB3's default is Tanh)."""
     ortho_init: bool = True
+    """SB3's orthogonal initialisation (gain sqrt(2) in the hidden layers, 0.01 for the policy
+    head, 1 for the value head); false keeps torch's default initialisation. The paper does
+    not say (SB3's default: true)."""
 
 
 class LearnerConfig(_Strict):
@@ -43,7 +57,8 @@ class LearnerConfig(_Strict):
     """``independent``: one model per drone (the paper). ``shared``: one model for all drones
     (parameter sharing, a comparison)."""
     reward_scale: float = Field(1.0, gt=0.0)
-    """Multiplies each drone's *training* reward; reported team returns stay in paper units."""
+    """Multiplies each drone's *training* reward; reported team returns stay in paper units.
+    The paper trains on raw rewards (1.0); ``fast.yaml`` uses 0.01."""
     normalize_reward: bool = False
     """Also normalise training rewards by a running return std (as SB3's VecNormalize)."""
     learning_rate: float = Field(1e-4, gt=0.0)
@@ -54,7 +69,7 @@ class LearnerConfig(_Strict):
     ``LinearSchedule`` on its progress; without a step budget the rate stays constant)."""
     learning_rate_final_fraction: float = Field(0.0, ge=0.0, le=1.0)
     """The linear schedule's last learning rate, as a fraction of ``learning_rate``."""
-    n_steps: int = Field(32, ge=1)
+    n_steps: int = Field(32, ge=1, le=8192)
     gamma: float = Field(0.99, ge=0.0, le=1.0)
     gae_lambda: float = Field(1.0, ge=0.0, le=1.0)
     ent_coef: float = Field(0.001, ge=0.0)
@@ -64,18 +79,87 @@ class LearnerConfig(_Strict):
     ``train.total_steps`` (a sharper policy at the end; set by the coordinator before each
     update, as SB3 has no entropy schedule)."""
     vf_coef: float = Field(1.0, ge=0.0)
-    max_grad_norm: float = Field(0.5, gt=0.0)
+    max_grad_norm: float | None = Field(0.5, gt=0.0)
+    """Clip the gradient of each update to this global L2 norm (SB3's default, 0.5). ``null``:
+    no clipping, as the paper names none (SB3 is given ``inf``: its clip is then a no-op,
+    and the masked update skips it). The paper: not stated."""
     normalize_advantage: bool = False
     use_rms_prop: bool = True
-    """A2C only: RMSprop (SB3's default, as in the A3C paper) or Adam."""
+    """A2C only, the older key of ``optimizer``: true is RMSprop (SB3's default, as in the A3C
+    paper), false Adam. Used when ``optimizer`` is unset; if both are set they must agree."""
+    optimizer: OptimizerName | None = None
+    """A2C only: ``rmsprop`` (SB3's, alpha 0.99, eps ``rms_prop_eps``), ``adam`` (eps
+    ``adam_eps``) or ``sgd`` (plain gradient steps of ``learning_rate``, no momentum: no
+    per-parameter step sizes at all). ``null``: from ``use_rms_prop`` (today's behaviour).
+    The paper does not name its optimizer."""
     rms_prop_eps: float = Field(1e-5, gt=0.0)
-    n_epochs: int = Field(10, ge=1)
+    """RMSprop's eps (SB3's default)."""
+    adam_eps: float = Field(1e-5, gt=0.0)
+    """``optimizer: adam`` only: Adam's eps. 1e-5 is SB3's default for its actor-critic
+    policies, which ``use_rms_prop: false`` has always used (torch's own default is 1e-8);
+    the paper names no optimizer."""
+    loss_reduction: LossReduction = "mean"
+    """A2C only: ``mean`` (SB3): each loss term is averaged over the rollout's unmasked
+    samples. ``sum``: summed over them instead, the paper's Algorithm 2, which accumulates the
+    gradients of its m samples (m = ``n_steps`` with one world) and whose value gradient is
+    2 (G - V) grad V per sample. SB3's value loss is the mean of (G - V)^2, whose gradient is
+    2 (G - V) grad V / n, so the factor 2 is in both and ``sum`` multiplies the policy, value
+    and entropy terms alike by n, the number of unmasked samples (``n_steps x n_worlds``
+    without crashes): n times the gradient, before clipping. Logged losses stay means."""
+    n_epochs: int = Field(10, ge=1, le=1000)
     """PPO only."""
-    batch_size: int = Field(64, ge=1)
+    batch_size: int = Field(64, ge=1, le=1_000_000)
     """PPO only."""
     clip_range: float = Field(0.2, gt=0.0)
     """PPO only."""
     policy_kwargs: PolicyKwargs = Field(default_factory=PolicyKwargs)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _optimizer_keys_agree(cls, data: Any) -> Any:
+        """``optimizer`` and the older ``use_rms_prop``: one fills the other, both must agree.
+
+        Given ``optimizer`` alone, ``use_rms_prop`` follows it (so the resolved config says
+        the same thing twice and loads again); given both, they must agree.
+        """
+        if not isinstance(data, dict) or data.get("optimizer") is None:
+            return data
+        rmsprop = data["optimizer"] == "rmsprop"
+        if "use_rms_prop" not in data:
+            return {**data, "use_rms_prop": rmsprop}
+        try:
+            flag = _BOOL.validate_python(data["use_rms_prop"])
+        except ValidationError:
+            return data  # the field's own error names it
+        if flag != rmsprop:
+            raise ValueError(
+                f"optimizer = {data['optimizer']!r} and use_rms_prop = {str(flag).lower()} "
+                "disagree (use_rms_prop: true means RMSprop, false Adam); set only optimizer "
+                "(use_rms_prop is its older form)"
+            )
+        return data
+
+    @model_validator(mode="after")
+    def _a2c_only_options(self) -> LearnerConfig:
+        if self.algo != "A2C":
+            if self.optimizer is not None:
+                raise ValueError(
+                    f"optimizer is an A2C option; {self.algo} uses SB3's Adam (leave it unset)"
+                )
+            if self.loss_reduction != "mean":
+                raise ValueError(f"loss_reduction: {self.loss_reduction} is an A2C option")
+        return self
+
+    @property
+    def optimizer_name(self) -> OptimizerName:
+        """A2C's optimizer: ``optimizer``, or ``rmsprop``/``adam`` from ``use_rms_prop``."""
+        if self.optimizer is not None:
+            return self.optimizer
+        return "rmsprop" if self.use_rms_prop else "adam"
+
+    def sb3_max_grad_norm(self) -> float:
+        """SB3's ``max_grad_norm``: ``inf`` (no clipping) for ``null``."""
+        return float("inf") if self.max_grad_norm is None else self.max_grad_norm
 
     def learning_rate_fn(self) -> float | Schedule:
         """SB3's ``learning_rate`` argument: a number, or a schedule of the progress left."""
@@ -92,7 +176,11 @@ class LearnerConfig(_Strict):
         return self.ent_coef + (self.ent_coef_final - self.ent_coef) * done
 
     def sb3_kwargs(self) -> dict[str, Any]:
-        """Constructor keyword arguments for the chosen SB3 algorithm (policy_kwargs aside)."""
+        """Constructor keyword arguments for the chosen SB3 algorithm (policy_kwargs aside).
+
+        ``loss_reduction`` is not among them: it is an argument of ``agents.masked.MaskedA2C``
+        only (``agents.factory.make_model`` passes it).
+        """
         common = dict(
             learning_rate=self.learning_rate_fn(),
             n_steps=self.n_steps,
@@ -100,11 +188,13 @@ class LearnerConfig(_Strict):
             gae_lambda=self.gae_lambda,
             ent_coef=self.ent_coef,
             vf_coef=self.vf_coef,
-            max_grad_norm=self.max_grad_norm,
+            max_grad_norm=self.sb3_max_grad_norm(),
             normalize_advantage=self.normalize_advantage,
         )
         if self.algo == "A2C":
-            common.update(use_rms_prop=self.use_rms_prop, rms_prop_eps=self.rms_prop_eps)
+            # Adam and SGD reach SB3 through policy_kwargs (agents.factory.policy_kwargs).
+            rmsprop = self.optimizer_name == "rmsprop"
+            common.update(use_rms_prop=rmsprop, rms_prop_eps=self.rms_prop_eps)
         else:
             common.update(
                 n_epochs=self.n_epochs, batch_size=self.batch_size, clip_range=self.clip_range
@@ -118,6 +208,10 @@ class BaselinesConfig(_Strict):
     wall_margin_m: float = Field(1.0, ge=0.0)
     """``wall_avoiding``: closer than this to a wall, the drone heads away from it (the
     original used about 1 m)."""
+    safe_wall_sigmas: float = Field(6.0, gt=0.0)
+    """``wall_avoiding_safe``: its margin is ``dt x (speed + this x speed noise std)``, the
+    longest step a drone takes unless its speed noise exceeds this many standard deviations
+    (1.6 m in the paper's world; ``agents.baselines.safe_wall_margin_m``)."""
     sweep_wall_margin_m: float = Field(1.0, gt=0.0)
     """``sweep``: distance from the walls of the pass ends and of the outermost pass lines."""
     sweep_lateral_tolerance_m: float = Field(0.6, gt=0.0)

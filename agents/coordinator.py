@@ -419,7 +419,7 @@ class Coordinator:
         """Restore a ``state_dict`` into this coordinator (built with the same arguments)."""
         if state.get("version") != STATE_VERSION:
             raise ValueError(f"unsupported coordinator state version {state.get('version')!r}")
-        mine, theirs = self._identity(), state["identity"]
+        mine, theirs = self._identity(), _today(state["identity"])
         if mine != theirs:
             diff = sorted(k for k in mine if mine[k] != theirs.get(k))
             raise ValueError(f"state was saved by a coordinator with different {', '.join(diff)}")
@@ -441,3 +441,16 @@ class Coordinator:
         self.joint.load_state_dict(state["joint"])
         self.ticks, self.iteration = state["ticks"], state["iteration"]
         self._rng = copy.deepcopy(state["rng"])
+
+
+def _today(identity: dict[str, Any]) -> dict[str, Any]:
+    """A saved identity with its configs read through today's types.
+
+    A key added since, with its default, is no change (as
+    ``experiment.rundir.check_resumable`` does).
+    """
+    out = dict(identity)
+    for key, model in (("world", WorldConfig), ("learner", LearnerConfig)):
+        with contextlib.suppress(ValueError, TypeError):
+            out[key] = model.model_validate(out[key]).model_dump(mode="json")
+    return out

@@ -11,6 +11,11 @@ loss term (policy, value, entropy; PPO's clip statistics and KL too) by the mask
 normalise by the mask sum, so masked slots carry exactly zero gradient and do not dilute the
 batch. Advantage normalisation, when on, uses unmasked samples only.
 
+Two options of the A2C update, both off by default (stock SB3's update): ``loss_reduction=
+"sum"`` multiplies the loss by the number of unmasked samples (each term summed over them
+instead of averaged: the paper's Algorithm 2 accumulates its samples' gradients), and
+``max_grad_norm=inf`` skips the gradient clip (``LearnerConfig.max_grad_norm: null``).
+
 With nothing masked both algorithms compute what stock SB3 computes (``tests/test_masked.py``
 checks parameters after an update against stock ``A2C``/``PPO``). Returns and advantages
 need no change: a crash is a ``done`` for the drone's view, which cuts the bootstrap, so a
@@ -22,8 +27,9 @@ so ``stable_baselines3.A2C.load``/``PPO.load`` read them with no import of this 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Generator
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 import torch as th
@@ -140,14 +146,33 @@ class _MaskedSetup:
         # importing this module (and rebuild SB3's own RolloutBuffer).
         return [*super()._excluded_save_params(), "rollout_buffer_class"]  # type: ignore[misc]
 
+    def _clip_gradients(self) -> None:
+        """SB3's gradient clip, skipped with ``max_grad_norm = inf`` (no clipping)."""
+        max_norm: float = self.max_grad_norm  # type: ignore[attr-defined]
+        if math.isfinite(max_norm):
+            th.nn.utils.clip_grad_norm_(self.policy.parameters(), max_norm)  # type: ignore[attr-defined]
+
 
 class MaskedA2C(_MaskedSetup, A2C):
-    """SB3 ``A2C`` whose update ignores masked slots (see the module docstring)."""
+    """SB3 ``A2C`` whose update ignores masked slots (see the module docstring).
+
+    :param loss_reduction: ``"mean"`` (SB3): each loss term is the mean over the unmasked
+        samples. ``"sum"``: the whole loss (policy, value and entropy terms) is multiplied by
+        the number of unmasked samples n, i.e. each term is their sum, as the paper's
+        Algorithm 2 accumulates per-sample gradients: n times the ``"mean"`` gradient before
+        clipping. The logged losses stay means (comparable across both).
+    """
 
     rollout_buffer: MaskedRolloutBuffer
 
+    def __init__(self, *args: Any, loss_reduction: str = "mean", **kwargs: Any) -> None:
+        if loss_reduction not in ("mean", "sum"):
+            raise ValueError(f"loss_reduction must be 'mean' or 'sum', got {loss_reduction!r}")
+        self.loss_reduction = loss_reduction
+        super().__init__(*args, **kwargs)
+
     def train(self) -> None:
-        """One gradient step over the rollout, each loss term a mask-weighted mean."""
+        """One gradient step over the rollout, each loss term a mask-weighted mean (or sum)."""
         self.policy.set_training_mode(True)
         self._update_learning_rate(self.policy.optimizer)
         for data in self.rollout_buffer.get(batch_size=None):
@@ -166,13 +191,15 @@ class MaskedA2C(_MaskedSetup, A2C):
             value_loss = _mean((data.returns - values) ** 2, m, total)
             entropy_loss = -_mean(-log_prob if entropy is None else entropy, m, total)
             loss = policy_loss + self.ent_coef * entropy_loss + self.vf_coef * value_loss
+            if self.loss_reduction == "sum":
+                loss = loss * n_valid  # every term summed over the unmasked samples
             _check_finite(
                 loss, {"policy": policy_loss, "value": value_loss, "entropy": entropy_loss}
             )
             if n_valid > 0:  # a rollout with every slot masked makes no update at all
                 self.policy.optimizer.zero_grad()
                 loss.backward()
-                th.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
+                self._clip_gradients()
                 self.policy.optimizer.step()
 
         self._n_updates += 1
@@ -263,7 +290,7 @@ class MaskedPPO(_MaskedSetup, PPO):
 
                 self.policy.optimizer.zero_grad()
                 loss.backward()
-                th.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
+                self._clip_gradients()
                 self.policy.optimizer.step()
 
             self._n_updates += 1

@@ -14,6 +14,7 @@ from typing import Any
 
 from dronesearch.bench import train_suite, world_suite
 from dronesearch.bench.harness import DEFAULT_WORLDS, BenchOptions, format_table, machine
+from dronesearch.cli.args import bounded_float, bounded_int, seed_int
 from dronesearch.experiment.errors import UserError
 
 SUITES: dict[str, Callable[[BenchOptions], list[dict[str, Any]]]] = {
@@ -21,6 +22,8 @@ SUITES: dict[str, Callable[[BenchOptions], list[dict[str, Any]]]] = {
     "train": train_suite.run,
 }
 """Suite name -> the function that runs it."""
+MAX_BENCH_WORLDS = 65_536
+"""Beyond this the batched core's arrays outgrow a small machine's memory."""
 
 
 def main(argv: list[str] | None = None, prog: str = "dronesearch bench") -> int:
@@ -28,14 +31,21 @@ def main(argv: list[str] | None = None, prog: str = "dronesearch bench") -> int:
     parser = argparse.ArgumentParser(prog=prog, description=(__doc__ or "").split("\n\n")[0])
     parser.add_argument("--suite", choices=sorted(SUITES), default="world", help="what to time")
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
-    parser.add_argument("--seconds", type=float, default=BenchOptions.seconds, help="per timing")
-    parser.add_argument("--repeat", type=int, default=BenchOptions.repeat, help="best of N")
+    parser.add_argument(
+        "--seconds",
+        type=bounded_float(0.001, 3600.0),
+        default=BenchOptions.seconds,
+        help="per timing",
+    )
+    parser.add_argument(
+        "--repeat", type=bounded_int(1, 1000), default=BenchOptions.repeat, help="best of N"
+    )
     parser.add_argument(
         "--worlds",
         default=",".join(map(str, DEFAULT_WORLDS)),
         help="comma-separated numbers of parallel worlds (default: %(default)s)",
     )
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", type=seed_int, default=0)
     parser.add_argument(
         "--quick", action="store_true", help="one short timing per figure at B = 1, 4 (smoke test)"
     )
@@ -44,6 +54,8 @@ def main(argv: list[str] | None = None, prog: str = "dronesearch bench") -> int:
         worlds = tuple(int(b) for b in args.worlds.split(","))
     except ValueError:
         raise UserError(f"--worlds must be comma-separated integers, got {args.worlds!r}") from None
+    if not all(1 <= b <= MAX_BENCH_WORLDS for b in worlds):
+        raise UserError(f"every --worlds entry must be in [1, {MAX_BENCH_WORLDS}]")
     if args.seconds <= 0 or args.repeat < 1 or min(worlds) < 1:
         raise UserError("--seconds must be > 0, --repeat >= 1 and every --worlds entry >= 1")
     opts = BenchOptions(seconds=args.seconds, repeat=args.repeat, worlds=worlds, seed=args.seed)

@@ -21,6 +21,7 @@ from pathlib import Path
 
 from dronesearch.cli import eval as eval_cli
 from dronesearch.cli import plot, render, train
+from dronesearch.cli.args import bounded_int, seed_int
 from dronesearch.experiment import rundir
 from dronesearch.experiment.errors import UserError
 
@@ -34,12 +35,17 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     parser.add_argument("--out", type=Path, default=Path("runs/demo"), help="%(default)s")
     parser.add_argument(
         "--steps",
-        type=int,
+        type=bounded_int(1, 10**10),
         default=4_000_000,
         help="training budget in world-steps (default %(default)s: about 3.5 minutes here)",
     )
-    parser.add_argument("--episodes", type=int, default=200, help="evaluation episodes per policy")
-    parser.add_argument("--seed", type=int, default=0, help="run seed")
+    parser.add_argument(
+        "--episodes",
+        type=bounded_int(1, 100_000),
+        default=200,
+        help="evaluation episodes per policy",
+    )
+    parser.add_argument("--seed", type=seed_int, default=0, help="run seed")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     return parser
 

@@ -8,11 +8,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from dronesearch.cli.args import bounded_int, positive_int, seed_int
 from dronesearch.eval.evaluate import evaluate_config, evaluate_run
 from dronesearch.eval.policies import POLICIES
 from dronesearch.eval.report import format_table
 from dronesearch.experiment.config import add_set_argument, load_config
 from dronesearch.experiment.errors import UserError
+from dronesearch.experiment.sections import DEFAULT_POLICIES
 
 DESCRIPTION = """\
 Evaluate a run's learned team (RUN_DIR, reading RUN/config.yaml and RUN/models) or, with
@@ -20,17 +22,6 @@ Evaluate a run's learned team (RUN_DIR, reading RUN/config.yaml and RUN/models) 
 layouts and noise), so the comparison is paired. Writes eval.json, episodes.csv, returns.png
 (as the paper's Fig. 6) and coverage.png into RUN/eval/ (or --out).
 """
-
-
-def positive_int(text: str) -> int:
-    """An integer >= 1 (argparse type)."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
-    return value
 
 
 def build_parser(prog: str) -> argparse.ArgumentParser:
@@ -43,14 +34,17 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
         "--policies",
         nargs="+",
         metavar="NAME",
-        help=f"policies among {', '.join(POLICIES)} (default: all; learned only with a run)",
+        help=(
+            f"policies among {', '.join(POLICIES)} (default: the config's eval.policies, "
+            f"{', '.join(DEFAULT_POLICIES)}; learned only with a run)"
+        ),
     )
     p.add_argument(
         "--episodes",
         type=positive_int,
         help="episodes per policy (default: the config's eval.episodes, 500 as the paper)",
     )
-    p.add_argument("--seed", type=int, help="seed of the episodes (default: eval.seed)")
+    p.add_argument("--seed", type=seed_int, help="seed of the episodes (default: eval.seed)")
     mode = p.add_mutually_exclusive_group()
     mode.add_argument(
         "--deterministic",
@@ -70,7 +64,9 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
         action="store_false",
         help="learned policies sample their actions (seeded, so still reproducible)",
     )
-    p.add_argument("--n-worlds", type=positive_int, help="episodes played at once (eval.n_worlds)")
+    p.add_argument(
+        "--n-worlds", type=bounded_int(1, 10_000), help="episodes played at once (eval.n_worlds)"
+    )
     p.add_argument("--out", type=Path, help="output folder (default: RUN/eval; none with --config)")
     p.add_argument("--quiet", action="store_true", help="print only the table")
     return p

@@ -13,7 +13,7 @@ from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
 from dronesearch import __version__
-from dronesearch.cli import bench, demo, plot, render, sweep, train
+from dronesearch.cli import bench, demo, plot, render, sweep, train, tune
 from dronesearch.cli import eval as eval_cli
 from dronesearch.experiment.errors import UserError
 
@@ -31,6 +31,7 @@ COMMANDS: dict[str, Command] = {
     "render": Command(render.main, "write a video of one episode of a policy"),
     "plot": Command(plot.main, "plot training curves of one or more runs"),
     "sweep": Command(sweep.main, "run a grid of train+eval trials (local pool or Ray)"),
+    "tune": Command(tune.main, "hyperparameter search with Optuna"),
     "bench": Command(bench.main, "print throughput benchmarks of the simulator and trainer"),
     "demo": Command(demo.main, "the README's main job: a short end-to-end demonstration"),
 }

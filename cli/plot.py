@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dronesearch.cli.eval import positive_int
+from dronesearch.cli.args import positive_int
 from dronesearch.eval.plots import plot_training
 from dronesearch.experiment import rundir
 from dronesearch.experiment.errors import UserError

@@ -16,7 +16,7 @@ import numpy as np
 from dronesearch.agents.baselines import baseline_team
 from dronesearch.agents.rollout import start_episode
 from dronesearch.agents.team import TeamPolicy
-from dronesearch.cli.eval import positive_int
+from dronesearch.cli.args import bounded_float, bounded_int, positive_int, seed_int
 from dronesearch.envs.render.episode import record_episode
 from dronesearch.envs.render.video import write_video
 from dronesearch.eval.policies import (
@@ -45,12 +45,23 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     p.add_argument(
         "--out", type=Path, required=True, help="video file: .gif, or .mp4 (imageio-ffmpeg)"
     )
-    p.add_argument("--episode", type=int, default=0, help="evaluation episode index (default 0)")
-    p.add_argument("--seed", type=int, help="evaluation seed (default: the config's eval.seed)")
+    p.add_argument(
+        "--episode",
+        type=bounded_int(0, 10**6),
+        default=0,
+        help="evaluation episode index (default 0)",
+    )
+    p.add_argument(
+        "--seed", type=seed_int, help="evaluation seed (default: the config's eval.seed)"
+    )
     p.add_argument("--coverage", action="store_true", help="shade the cells the team has swept")
     p.add_argument("--stochastic", action="store_true", help="learned policy samples its actions")
-    p.add_argument("--fps", type=float, default=10.0, help="frames per second (default 10)")
-    p.add_argument("--scale", type=float, help="pixels per metre (default: fit 480 px)")
+    p.add_argument(
+        "--fps", type=bounded_float(0.1, 120.0), default=10.0, help="frames per second (default 10)"
+    )
+    p.add_argument(
+        "--scale", type=bounded_float(0.5, 100.0), help="pixels per metre (default: fit 480 px)"
+    )
     p.add_argument(
         "--n-worlds",
         type=positive_int,

@@ -12,6 +12,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
+from dronesearch.cli.args import bounded_float, bounded_int
 from dronesearch.sweeps.backends import BACKENDS, make_backend
 from dronesearch.sweeps.spec import Sweep, load_sweep
 from dronesearch.sweeps.sweep import tasks_for, trial_state
@@ -43,7 +44,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     )
     parser.add_argument(
         "--workers",
-        type=int,
+        type=bounded_int(1, 1024),
         default=None,
         help="parallel trials on this machine, or the CPUs of a local Ray instance "
         "(default: the number of cores / --cpus-per-trial)",
@@ -55,7 +56,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     )
     parser.add_argument(
         "--cpus-per-trial",
-        type=float,
+        type=bounded_float(0.01, 1024.0),
         default=1.0,
         help="CPUs each trial reserves, and its cap on BLAS/OpenMP threads (default: 1; "
         "torch's own threads come from the config's train.torch_threads)",

@@ -14,6 +14,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from dronesearch.cli.args import seed_int
 from dronesearch.experiment import rundir
 from dronesearch.experiment.config import add_set_argument, load_config
 from dronesearch.experiment.errors import TrainingInterruptedError, UserError
@@ -32,7 +33,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     p.add_argument(
         "--resume", type=Path, metavar="RUN_DIR", help="continue this run from its last checkpoint"
     )
-    p.add_argument("--seed", type=int, help="run seed (same as --set seed=N)")
+    p.add_argument("--seed", type=seed_int, help="run seed (same as --set seed=N)")
     p.add_argument("--out", type=Path, help="parent folder of the run folder (default: runs/)")
     add_set_argument(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bar")

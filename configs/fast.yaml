@@ -29,7 +29,7 @@ learner:
   ent_coef: 0.01
   vf_coef: 1.0
   max_grad_norm: 0.5
-  use_rms_prop: true
+  optimizer: null           # null: RMSprop (use_rms_prop's default); adam | sgd
   reward_scale: 0.01
   normalize_reward: false
   policy_kwargs:

@@ -28,9 +28,11 @@ learner:
   gae_lambda: 1.0           # plain n-step return, as Algorithm 2
   ent_coef: 0.001           # lambda_H (lambda_pi = 1 is implicit in SB3's loss)
   vf_coef: 1.0              # lambda_v
-  # Not in the paper: SB3's A2C defaults, RMSprop (as A3C) and gradient clipping at 0.5.
-  use_rms_prop: true
-  max_grad_norm: 0.5
+  # Not in the paper: SB3's A2C defaults (docs/REPRODUCTION.md, "Learner options the paper
+  # leaves open"; configs/sweeps/paper_ablation_*.yaml vary them).
+  optimizer: null           # null: RMSprop (use_rms_prop's default, as A3C); adam | sgd
+  loss_reduction: mean      # each loss term averaged over the batch; sum: Algorithm 2's
+  max_grad_norm: 0.5        # gradient clipping; null: none
   reward_scale: 1.0         # the paper trains on raw rewards
   policy_kwargs:
     net_arch: {pi: [200, 100], vf: [200, 100]}   # separate actor and critic

@@ -12,6 +12,9 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+MAX_COVERAGE_CELLS = 100_000
+"""Every world keeps a coverage grid per drone; beyond this it outgrows memory and time."""
+
 FeatureName = Literal["paper", "time", "coverage"]
 StartPattern = Literal["corner", "random", "edge"]
 
@@ -39,7 +42,7 @@ class CameraConfig(_Strict):
 
     fov_deg: float = Field(60.0, gt=0.0, le=360.0)
     """Horizontal field of view of the RealSense R200, degrees."""
-    range_m: float = Field(10.0, gt=0.0)
+    range_m: float = Field(10.0, gt=0.0, le=1000.0)
     """Detection range estimated from field experiments, metres."""
     p_miss: float = Field(0.05, ge=0.0, le=1.0)
     """Probability that a target inside the sector is missed on one step."""
@@ -67,9 +70,9 @@ class ObservationConfig(_Strict):
         default_factory=lambda: list[FeatureName](["paper"]), min_length=1
     )
     """Feature groups, in order: ``paper``, ``time``, ``coverage``."""
-    coverage_cell_m: float = Field(5.0, gt=0.0)
+    coverage_cell_m: float = Field(5.0, ge=0.5, le=1000.0)
     """Side of one cell of the coverage memory grid, metres (60 x 45 m -> 12 x 9 cells)."""
-    wall_distance_cap_m: float = Field(10.0, gt=0.0)
+    wall_distance_cap_m: float = Field(10.0, gt=0.0, le=10_000.0)
     """Wall distances are capped at this many metres and divided by it."""
 
     @model_validator(mode="after")
@@ -82,24 +85,24 @@ class ObservationConfig(_Strict):
 class WorldConfig(_Strict):
     """The search world: area, team, targets, dynamics, camera, rewards, observations."""
 
-    area_width_m: float = Field(60.0, gt=0.0)
+    area_width_m: float = Field(60.0, gt=0.0, le=10_000.0)
     """East-west extent of the KRI drone cage, metres."""
-    area_height_m: float = Field(45.0, gt=0.0)
+    area_height_m: float = Field(45.0, gt=0.0, le=10_000.0)
     """North-south extent of the cage, metres."""
-    dt_s: float = Field(1.0, gt=0.0)
+    dt_s: float = Field(1.0, gt=0.0, le=60.0)
     """Duration of one step, seconds."""
-    max_steps: int = Field(900, ge=1)
+    max_steps: int = Field(900, ge=1, le=1_000_000)
     """Episode limit in steps (battery life 900 s at 1 s per step)."""
-    n_drones: int = Field(3, ge=1)
+    n_drones: int = Field(3, ge=1, le=64)
     """Team size."""
-    n_targets: int = Field(3, ge=1)
+    n_targets: int = Field(3, ge=1, le=1024)
     """Static targets, placed uniformly at random in the area every episode."""
     start: StartPattern = "corner"
     """Start pattern: ``corner`` (all drones together near the bottom-left corner, as the
     paper), ``random`` (uniform inside the margin), ``edge`` (spread along the south edge)."""
     start_margin_m: float = Field(3.0, ge=0.0)
     """Distance of the start point from each wall, metres."""
-    speed_mps: float = Field(1.0, gt=0.0)
+    speed_mps: float = Field(1.0, gt=0.0, le=1000.0)
     """Commanded speed of a move action, m/s."""
     yaw_step_deg: float = Field(30.0, gt=0.0, lt=360.0)
     """Camera rotation of one yaw action, degrees."""
@@ -116,6 +119,17 @@ class WorldConfig(_Strict):
                 f"start_margin_m = {self.start_margin_m} does not fit the "
                 f"{self.area_width_m} x {self.area_height_m} m area: it must be below half "
                 f"the shorter side ({side / 2} m)"
+            )
+        return self
+
+    @model_validator(mode="after")
+    def _grid_is_bounded(self) -> WorldConfig:
+        rows, cols = self.grid_shape
+        if rows * cols > MAX_COVERAGE_CELLS:
+            raise ValueError(
+                f"observation.coverage_cell_m = {self.observation.coverage_cell_m} cuts the "
+                f"{self.area_width_m} x {self.area_height_m} m area into {rows * cols:,} "
+                f"coverage cells (at most {MAX_COVERAGE_CELLS:,}): use larger cells"
             )
         return self
 

@@ -19,6 +19,7 @@ LABELS = {
     "learned": "learned (ours)",
     "random": "random",
     "wall_avoiding": "wall-avoiding\n(collision-free)",
+    "wall_avoiding_safe": "wall-avoiding\n(safe margin)",
     "sweep": "sweep (scripted)",
 }
 

@@ -10,8 +10,9 @@ import numpy as np
 def format_table(summary: dict[str, Any]) -> str:
     """The terminal table: one row per policy, the paper's mean beside ours, then the tests."""
     paper = summary.get("paper", {})
+    w = max([14, *(len(name) for name in summary["policies"])])
     head = (
-        f"{'policy':<14} {'return mean ± std':>19} {'95% CI':>20} {'paper':>9} {'success':>8} "
+        f"{'policy':<{w}} {'return mean ± std':>19} {'95% CI':>20} {'paper':>9} {'success':>8} "
         f"{'targets':>7} {'steps*':>7} {'crashes':>7} {'area':>6} {'loc.err':>7}"
     )
     lines = [head, "-" * len(head)]
@@ -19,7 +20,7 @@ def format_table(summary: dict[str, Any]) -> str:
         r = s["team_return"]
         steps = s["steps_to_find_all"]["mean"]
         lines.append(
-            f"{name:<14} {r['mean']:>9.1f} ± {_num(r['std'], 7, 1)} "
+            f"{name:<{w}} {r['mean']:>9.1f} ± {_num(r['std'], 7, 1)} "
             f"{'[' + format(r['ci_low'], '.1f') + ', ' + format(r['ci_high'], '.1f') + ']':>20} "
             f"{_num(paper.get(name), 9, 2)} {s['success_rate']:>8.1%} {s['targets_found']:>7.2f} "
             f"{_num(steps, 7, 1)} {s['crashes_per_episode']:>7.3f} {s['area_covered']:>6.1%} "

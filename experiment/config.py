@@ -19,6 +19,9 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import math
+import os
+import typing
 from pathlib import Path
 from typing import Any
 
@@ -27,6 +30,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from dronesearch.agents.config import BaselinesConfig, LearnerConfig
 from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.observation import PAPER_FEATURES
 from dronesearch.experiment.errors import ConfigError
 from dronesearch.experiment.sections import EvalConfig, TrainConfig
 
@@ -36,9 +40,11 @@ class ExperimentConfig(BaseModel):
 
     model_config = ConfigDict(extra="forbid", validate_assignment=True)
 
-    name: str = "experiment"
-    """Short name of the experiment, used in run folder names."""
-    seed: int = 0
+    name: str = Field("experiment", pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
+    """Short name of the experiment, used in run folder names: a safe file name (letters,
+    digits, ``_ . -``, at most 64, not starting with a dot), so a run can never be written
+    outside ``--out``."""
+    seed: int = Field(0, ge=0, le=2**32 - 1)
     """Run seed; each drone's model and the worlds derive their seeds from it."""
     world: WorldConfig = Field(default_factory=WorldConfig)
     learner: LearnerConfig = Field(default_factory=LearnerConfig)
@@ -58,6 +64,20 @@ class ExperimentConfig(BaseModel):
             raise ValueError("train.teammates drives every drone: leave at least one learner")
         return self
 
+    @model_validator(mode="after")
+    def _fits_in_memory(self) -> ExperimentConfig:
+        need, limit = memory_estimate_bytes(self), memory_limit_bytes()
+        if need > limit:
+            raise ValueError(
+                f"this config needs about {need / 2**30:.1f} GiB (rollout buffers of "
+                f"train.n_worlds x learner.n_steps x the observation per learning drone, and "
+                f"coverage grids of train.n_worlds and eval.n_worlds worlds), more than the "
+                f"{limit / 2**30:.1f} GiB allowed on this machine; lower train.n_worlds, "
+                "learner.n_steps, eval.n_worlds or world.n_drones, or coarsen "
+                "world.observation.coverage_cell_m"
+            )
+        return self
+
     @property
     def learner_drones(self) -> list[int]:
         """Indices of the drones that learn (all but ``train.teammates``)."""
@@ -66,6 +86,34 @@ class ExperimentConfig(BaseModel):
     def to_dict(self) -> dict[str, Any]:
         """Plain-data form, as written to ``config.yaml`` in a run folder."""
         return self.model_dump(mode="json")
+
+
+def memory_estimate_bytes(cfg: ExperimentConfig) -> int:
+    """A generous estimate of the memory a run of ``cfg`` allocates, in bytes.
+
+    Each learning drone's rollout buffer holds ``n_worlds x n_steps`` observations (float32)
+    plus a few float32 scalars per slot, twice over for SB3's tensors; every world keeps a
+    boolean coverage grid per drone; the evaluation plays ``eval.n_worlds`` worlds at once.
+    """
+    world = cfg.world
+    rows, cols = world.grid_shape
+    cells = rows * cols
+    groups = {"paper": len(PAPER_FEATURES), "time": 1, "coverage": cells}
+    obs_dim = sum(groups.get(g, cells) for g in world.observation.features)
+    learners = 1 if cfg.learner.sharing == "shared" else len(cfg.learner_drones)
+    slots = cfg.train.n_worlds * cfg.learner.n_steps * (world.n_drones if learners == 1 else 1)
+    buffers = 2 * learners * slots * (obs_dim + 8) * 4
+    worlds = (cfg.train.n_worlds + cfg.eval.n_worlds) * world.n_drones * (cells + obs_dim * 8)
+    return int(buffers + worlds + 512 * 2**20)  # + the interpreter, torch and the models
+
+
+def memory_limit_bytes() -> int:
+    """Three quarters of this machine's physical memory (or 16 GiB if it cannot be read)."""
+    try:
+        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        total = 16 * 2**30 * 4 // 3
+    return int(total * 3 // 4)
 
 
 def load_config(
@@ -86,7 +134,11 @@ def read_yaml(path: str | Path) -> dict[str, Any]:
     if not p.is_file():
         raise ConfigError(f"config file not found: {p}")
     try:
-        data = yaml.safe_load(p.read_text())
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"{p}: cannot read the config: {exc}") from None
+    try:
+        data = yaml.load(text, Loader=_UniqueKeyLoader)
     except yaml.YAMLError as exc:
         raise ConfigError(f"{p}: not valid YAML: {exc}") from None
     if data is None:
@@ -96,6 +148,25 @@ def read_yaml(path: str | Path) -> dict[str, Any]:
             f"{p}: the top level must be a mapping of sections, got {type(data).__name__}"
         )
     return data
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing a key given twice in one mapping.
+
+    PyYAML keeps the last one silently, so a duplicated section would drop half a config.
+    """
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        """Build the mapping, after checking its keys are distinct."""
+        seen: set[Any] = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key {key!r}", key_node.start_mark
+                )
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
 
 
 def apply_override(data: dict[str, Any], item: str) -> None:
@@ -121,10 +192,46 @@ def apply_override(data: dict[str, Any], item: str) -> None:
 def validate_config(data: dict[str, Any], source: str = "config") -> ExperimentConfig:
     """Build an ``ExperimentConfig`` from plain data, with readable errors."""
     try:
-        return ExperimentConfig.model_validate(data)
+        cfg = ExperimentConfig.model_validate(data)
     except ValidationError as exc:
         lines = [_describe(err, data) for err in exc.errors()]
         raise ConfigError(f"{source}: invalid config\n  " + "\n  ".join(lines)) from None
+    lines = _booleans_as_numbers(data, ExperimentConfig) + _non_finite(cfg.to_dict())
+    if lines:
+        raise ConfigError(f"{source}: invalid config\n  " + "\n  ".join(lines))
+    return cfg
+
+
+def _booleans_as_numbers(data: Any, model: type[BaseModel], prefix: str = "") -> list[str]:
+    """Key paths where YAML gave ``true``/``false`` for a number.
+
+    Pydantic's lax mode would read ``n_drones: true`` as 1 drone.
+    """
+    if not isinstance(data, dict):
+        return []
+    out: list[str] = []
+    for key, value in data.items():
+        field = model.model_fields.get(str(key))
+        if field is None:
+            continue
+        args = typing.get_args(field.annotation) or (field.annotation,)
+        sub = next((a for a in args if isinstance(a, type) and issubclass(a, BaseModel)), None)
+        if sub is not None:
+            out += _booleans_as_numbers(value, sub, f"{prefix}{key}.")
+        elif isinstance(value, bool) and bool not in args and ({int, float} & set(args)):
+            out.append(f"{prefix}{key}: {value!r} is not allowed: a number is expected")
+    return out
+
+
+def _non_finite(data: Any, prefix: str = "") -> list[str]:
+    """Key paths of NaN or infinite numbers (every size, rate and budget must be finite)."""
+    if isinstance(data, dict):
+        return [line for k, v in data.items() for line in _non_finite(v, f"{prefix}{k}.")]
+    if isinstance(data, list):
+        return [line for i, v in enumerate(data) for line in _non_finite(v, f"{prefix}{i}.")]
+    if isinstance(data, float) and not math.isfinite(data):
+        return [f"{prefix.rstrip('.')}: {data!r} is not allowed: the value must be finite"]
+    return []
 
 
 def _describe(err: Any, data: dict[str, Any]) -> str:

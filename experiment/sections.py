@@ -6,7 +6,7 @@ They live in the experiment layer (not in ``train``/``eval``) because the compos
 
 from __future__ import annotations
 
-from typing import Literal, get_args
+from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
@@ -21,24 +21,24 @@ class TrainConfig(BaseModel):
 
     model_config = ConfigDict(extra="forbid", validate_assignment=True)
 
-    n_worlds: int = Field(1, ge=1)
+    n_worlds: int = Field(1, ge=1, le=65_536)
     """Parallel worlds B stepped in lockstep (the paper used one)."""
-    total_episodes: int | None = Field(500, ge=1)
+    total_episodes: int | None = Field(500, ge=1, le=10**9)
     """Stop after this many finished episodes over all worlds (the paper: 500)."""
-    total_steps: int | None = Field(None, ge=1)
+    total_steps: int | None = Field(None, ge=1, le=10**12)
     """Stop after this many joint steps of all worlds (world-steps = ticks x n_worlds)."""
     time_budget_s: float | None = Field(None, gt=0.0)
     """Stop after this much wall time."""
-    checkpoint_every_steps: int = Field(100_000, ge=1)
+    checkpoint_every_steps: int = Field(100_000, ge=1, le=10**12)
     """World-steps between checkpoints."""
-    keep_checkpoints: int = Field(3, ge=1)
+    keep_checkpoints: int = Field(3, ge=1, le=1000)
     """How many recent checkpoints to keep."""
-    torch_threads: int = Field(1, ge=1)
+    torch_threads: int = Field(1, ge=1, le=256)
     """torch.set_num_threads: one is fastest for these small MLPs on 2 cores."""
     teammates: dict[int, TeammateName] = Field(default_factory=dict)
     """Drones driven by a fixed baseline instead of learning, e.g. ``{1: wall_avoiding}``;
     the other drones learn (at least one must). Evaluation plays the same mixed team."""
-    final_eval_episodes: int = Field(100, ge=0)
+    final_eval_episodes: int = Field(100, ge=0, le=100_000)
     """Episodes of the quick evaluation printed at the end of training (seeded from
     ``eval.seed``, fresh layouts), played deterministically and stochastically."""
     tensorboard: bool = True
@@ -55,20 +55,23 @@ PolicyName = Literal["learned", BaselineName]
 """A policy ``dronesearch eval`` plays: the run's learned team or a baseline (a nested
 ``Literal`` flattens, so a bad name gets one error listing every name)."""
 
+DEFAULT_POLICIES: tuple[PolicyName, ...] = ("learned", "random", "wall_avoiding", "sweep")
+"""What ``dronesearch eval`` plays unless told: the paper's three and our ``sweep``
+(``wall_avoiding_safe`` on request, e.g. ``--policies``)."""
+
 
 class EvalConfig(BaseModel):
     """How ``dronesearch eval`` plays its paired episodes."""
 
     model_config = ConfigDict(extra="forbid", validate_assignment=True)
 
-    episodes: int = Field(500, ge=1)
+    episodes: int = Field(500, ge=1, le=1_000_000)
     """Episodes per policy (the paper: 500)."""
-    n_worlds: int = Field(100, ge=1)
+    n_worlds: int = Field(100, ge=1, le=10_000)
     """Episodes played at once in one batched world."""
     deterministic: bool = True
     """Learned policies act greedily by default (see README for why)."""
-    seed: int = 12345
+    seed: int = Field(12345, ge=0, le=2**32 - 1)
     """Seed of the evaluation episodes (separate from the training seed)."""
-    policies: list[PolicyName] = Field(
-        default_factory=lambda: list[PolicyName](get_args(PolicyName))
-    )
+    policies: list[PolicyName] = Field(default_factory=lambda: list(DEFAULT_POLICIES))
+    """Policies played, in order (``learned`` only with a run folder)."""

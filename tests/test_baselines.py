@@ -7,7 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from dronesearch.agents.baselines import BASELINES, SweepPolicy, baseline_team, make_baseline
+from dronesearch.agents.baselines import (
+    BASELINES,
+    SweepPolicy,
+    baseline_team,
+    make_baseline,
+    safe_wall_margin_m,
+)
 from dronesearch.agents.config import BaselinesConfig
 from dronesearch.agents.rollout import play_episodes
 from dronesearch.envs.config import WorldConfig
@@ -125,6 +131,28 @@ def test_sweep_strips_cover_the_whole_area(n_drones, shape):
         assert lo <= reach + 1e-9, f"gap at {reach:.2f} m across the bands"
         reach = max(reach, hi)
     assert reach >= min(w, h)  # the bands run along the long side
+
+
+def test_safe_margin_follows_the_world():
+    assert safe_wall_margin_m(PAPER, PARAMS.safe_wall_sigmas) == pytest.approx(1.6)
+    assert safe_wall_margin_m(WorldConfig(**NOISELESS), 6.0) == pytest.approx(1.0)  # one step
+    fast = WorldConfig(speed_mps=2.0, dt_s=0.5, noise={"speed_std_mps": 0.5})
+    assert safe_wall_margin_m(fast, 4.0) == pytest.approx(0.5 * (2.0 + 4 * 0.5))
+    safe = make_baseline("wall_avoiding_safe", PAPER, PARAMS, drone=0, seed=0)
+    assert np.all(safe(obs_at(PAPER, [(1.5, 20.0)] * 50), np.ones(50, bool)) == 1)  # 1.5 < 1.6
+    wide = BaselinesConfig(safe_wall_sigmas=100.0)  # 11 m: beyond the 10 m observation cap
+    with pytest.raises(ValueError, match="wall_distance_cap_m"):
+        make_baseline("wall_avoiding_safe", PAPER, wide, drone=0, seed=0)
+
+
+def test_wall_avoiding_safe_never_crashes_where_wall_avoiding_does():
+    """200 episodes of the paper's world (noise on): the safe margin (6 sigmas) never crashes;
+    the original 1 m margin crashes about 1.1 times per episode on the same episodes. (A
+    one-off check of 10,000 episodes: no crash at 4 or 6 sigmas, 12 at 3 sigmas.)"""
+    safe = play_episodes(PAPER, baseline_team("wall_avoiding_safe", PAPER, PARAMS, 0), 200, 100, 1)
+    assert safe["crashes"].sum() == 0
+    orig = play_episodes(PAPER, baseline_team("wall_avoiding", PAPER, PARAMS, 0), 200, 100, 1)
+    assert orig["crashes"].mean() > 0.5
 
 
 def test_sweep_is_near_optimal_with_noise():

@@ -75,3 +75,73 @@ def test_assignment_is_validated_too():
     cfg = WorldConfig()
     with pytest.raises(ValueError, match="p_miss"):
         cfg.camera.p_miss = 3.0
+
+
+# ------------------------------------------------------------ learner options the paper leaves
+def test_learner_defaults_map_to_sb3_as_before():
+    from dronesearch.agents.config import LearnerConfig
+    from dronesearch.agents.factory import policy_kwargs
+
+    lc = LearnerConfig()
+    assert (lc.optimizer, lc.use_rms_prop, lc.loss_reduction, lc.max_grad_norm) == (
+        None,
+        True,
+        "mean",
+        0.5,
+    )
+    kw = lc.sb3_kwargs()
+    assert (kw["use_rms_prop"], kw["rms_prop_eps"], kw["max_grad_norm"]) == (True, 1e-5, 0.5)
+    assert "loss_reduction" not in kw
+    assert set(policy_kwargs(lc)) == {"net_arch", "activation_fn", "ortho_init"}
+
+
+@pytest.mark.parametrize(
+    ("overrides", "fragments"),
+    [
+        (["learner.optimizer=adam", "learner.use_rms_prop=true"], ["optimizer", "use_rms_prop"]),
+        (["learner.optimizer=rmsprop", "learner.use_rms_prop=false"], ["'rmsprop'", "false"]),
+        (["learner.optimizer=adamw"], ["learner.optimizer", "'rmsprop', 'adam' or 'sgd'"]),
+        (["learner.algo=PPO", "learner.optimizer=sgd"], ["optimizer is an A2C option"]),
+        (["learner.algo=PPO", "learner.loss_reduction=sum"], ["loss_reduction", "A2C option"]),
+        (["learner.loss_reduction=total"], ["learner.loss_reduction", "'mean' or 'sum'"]),
+        (["learner.max_grad_norm=0"], ["learner.max_grad_norm", "greater than 0"]),
+    ],
+)
+def test_bad_learner_options_fail_at_load(overrides, fragments):
+    with pytest.raises(ConfigError) as err:
+        load_config(None, overrides)
+    for fragment in fragments:
+        assert fragment in str(err.value), (fragment, str(err.value))
+
+
+def test_optimizer_and_use_rms_prop_fill_each_other_and_round_trip():
+    from dronesearch.experiment.config import validate_config
+
+    for sets, name, flag in [
+        ([], "rmsprop", True),
+        (["learner.use_rms_prop=false"], "adam", False),
+        (["learner.optimizer=adam"], "adam", False),
+        (["learner.optimizer=sgd"], "sgd", False),
+        (["learner.optimizer=rmsprop", "learner.use_rms_prop=true"], "rmsprop", True),
+    ]:
+        cfg = load_config(None, sets)
+        assert (cfg.learner.optimizer_name, cfg.learner.use_rms_prop) == (name, flag), sets
+        assert validate_config(cfg.to_dict()).to_dict() == cfg.to_dict()  # config.yaml reloads
+    off = load_config(None, ["learner.max_grad_norm=null"])
+    assert off.learner.max_grad_norm is None and off.learner.sb3_max_grad_norm() == float("inf")
+    assert validate_config(off.to_dict()).learner.max_grad_norm is None
+
+
+def test_paper_config_keeps_its_resolved_learner():
+    """paper.yaml spells the open options out; it resolves to what it always did."""
+    from pathlib import Path
+
+    cfg = load_config(Path(__file__).resolve().parent.parent / "configs" / "paper.yaml")
+    lc = cfg.learner
+    assert (lc.optimizer_name, lc.use_rms_prop, lc.loss_reduction, lc.max_grad_norm) == (
+        "rmsprop",
+        True,
+        "mean",
+        0.5,
+    )
+    assert (lc.reward_scale, lc.policy_kwargs.ortho_init) == (1.0, True)

@@ -186,7 +186,15 @@ def test_same_seed_same_run_other_seed_other_run():
 
 
 @pytest.mark.parametrize(
-    "kw", [{}, {"algo": "PPO", "n_epochs": 2, "batch_size": 16}, {"normalize_reward": True}]
+    "kw",
+    [
+        {},
+        {"algo": "PPO", "n_epochs": 2, "batch_size": 16},
+        {"normalize_reward": True},
+        {"optimizer": "adam"},  # Adam's moments travel in the SB3 zip
+        {"optimizer": "sgd", "loss_reduction": "sum", "max_grad_norm": None, "learning_rate": 1e-5},
+    ],
+    ids=["a2c", "ppo", "normalize", "adam", "sgd-sum-noclip"],
 )
 def test_resume_is_exact(kw):
     lc = learner(**kw)
@@ -206,6 +214,20 @@ def test_resume_is_exact(kw):
     other = Coordinator(WORLD, lc, n_worlds=2, seed=11)
     with pytest.raises(ValueError, match="n_worlds"):
         other.load_state_dict(state)
+
+
+def test_resume_accepts_a_state_saved_before_the_newer_learner_keys():
+    """A key added to LearnerConfig since a checkpoint, with its default, is no change."""
+    lc = learner()
+    full = Coordinator(WORLD, lc, n_worlds=4, seed=11)
+    run(full, 1)
+    state = pickle.loads(pickle.dumps(full.state_dict()))
+    for key in ("optimizer", "adam_eps", "loss_reduction"):
+        del state["identity"]["learner"][key]
+    Coordinator(WORLD, lc, n_worlds=4, seed=11).load_state_dict(state)
+    state["identity"]["learner"]["loss_reduction"] = "sum"
+    with pytest.raises(ValueError, match="learner"):
+        Coordinator(WORLD, lc, n_worlds=4, seed=11).load_state_dict(state)
 
 
 def test_resume_is_exact_with_a_random_teammate():

@@ -25,7 +25,7 @@ def test_world_suite_json(capsys):
     ]
     assert all(r["drone_steps_per_s"] > 0 for r in core)
     assert all(
-        r["drone_steps_per_s"] == pytest.approx(3 * r["world_steps_per_s"], rel=1e-3) for r in core
+        r["drone_steps_per_s"] == pytest.approx(3 * r["world_steps_per_s"], abs=2) for r in core
     )
     pz = out["results"][-1]
     assert pz["bench"] == "pettingzoo" and (
@@ -46,7 +46,16 @@ def test_suites_are_the_suite_functions():
     assert {"world": world_suite.run, "train": train_suite.run} == bench.SUITES
 
 
-@pytest.mark.parametrize("bad", [["--worlds", "1,x"], ["--worlds", "0"], ["--seconds", "0"]])
-def test_bad_flags_are_user_errors(bad):
-    with pytest.raises(UserError):
+@pytest.mark.parametrize(
+    "bad", [["--worlds", "1,x"], ["--worlds", "0"], ["--worlds", "1000000000000"]]
+)
+def test_bad_worlds_are_user_errors(bad):
+    with pytest.raises(UserError, match="--worlds"):
         bench.main(bad)
+
+
+@pytest.mark.parametrize("bad", [["--seconds", "0"], ["--seconds", "nan"], ["--seed", "-1"]])
+def test_bad_numbers_are_usage_errors(bad, capsys):
+    with pytest.raises(SystemExit) as exc:
+        bench.main(bad)
+    assert exc.value.code == 2 and bad[0] in capsys.readouterr().err

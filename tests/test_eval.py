@@ -23,6 +23,7 @@ from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import EPISODE_KEYS, BatchedSearchWorld
 from dronesearch.envs.vec_env import LockstepWorld
 from dronesearch.eval.evaluate import evaluate_config, evaluate_run
+from dronesearch.eval.report import format_table
 from dronesearch.experiment.config import load_config
 from dronesearch.experiment.errors import UserError
 
@@ -156,6 +157,17 @@ def test_evaluate_config_baselines_only(tmp_path):
     assert paper["paper"]["random"] == -1314.72
 
 
+def test_wall_avoiding_safe_is_a_policy_on_request():
+    """Accepted by eval, configs and train.teammates; the default set stays the paper's."""
+    cfg = load_config(SMOKE, ["eval.policies=[wall_avoiding, wall_avoiding_safe]"])
+    s = evaluate_config(cfg, None, 4, seed=0, deterministic=None, out_dir=None)
+    assert list(s["policies"]) == ["wall_avoiding", "wall_avoiding_safe"]
+    assert "wall_avoiding_safe" in format_table(s)
+    mixed = load_config(SMOKE, ["train.teammates={1: wall_avoiding_safe}"])
+    assert mixed.train.teammates == {1: "wall_avoiding_safe"}
+    assert "wall_avoiding_safe" not in load_config(SMOKE).eval.policies
+
+
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
@@ -199,7 +211,7 @@ def test_cli_exit_status_and_messages(smoke_run, capsys):
     assert "not both" in capsys.readouterr().err
     with pytest.raises(SystemExit) as exc:  # argparse: usage error, status 2
         run_command("eval", ["--config", str(SMOKE), "--episodes", "0"])
-    assert exc.value.code == 2 and "at least 1" in capsys.readouterr().err
+    assert exc.value.code == 2 and "must be in [1, " in capsys.readouterr().err
 
 
 def test_cli_subprocess_good_and_bad(smoke_run, tmp_path):

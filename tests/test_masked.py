@@ -12,7 +12,7 @@ from stable_baselines3.common.logger import Logger
 from stable_baselines3.common.save_util import load_from_zip_file
 
 from dronesearch.agents.config import LearnerConfig
-from dronesearch.agents.factory import make_model
+from dronesearch.agents.factory import make_model, policy_kwargs
 from dronesearch.agents.masked import MaskedA2C, MaskedRolloutBuffer, NonFiniteError
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import BatchedSearchWorld
@@ -217,3 +217,129 @@ def test_saved_zip_loads_with_stock_class(algo, plain):
     again = MaskedA2C.load(buf, device="cpu") if algo == "A2C" else None
     if again is not None:
         assert isinstance(again.rollout_buffer, MaskedRolloutBuffer)
+
+
+# ------------------------------------------------------------ learner options the paper leaves
+def grads_after_one_update(lc: LearnerConfig, data, mask=None) -> dict[str, th.Tensor]:
+    """The gradient of one update's loss (SB3 leaves it in ``.grad`` after the step)."""
+    m = model(lc, 4)
+    fill(m, data, mask)
+    m.train()
+    return {k: p.grad.clone() for k, p in m.policy.named_parameters()}
+
+
+@pytest.mark.parametrize("max_grad_norm", [1e9, None], ids=["huge", "off"])
+@pytest.mark.parametrize("masked", [False, True], ids=["all", "with-mask"])
+def test_sum_reduction_is_n_times_the_mean_gradient(max_grad_norm, masked):
+    data = rollout_data(4, seed=2)
+    mask = None
+    n = N_STEPS * 4
+    if masked:
+        mask = np.ones((N_STEPS, 4), dtype=np.float32)
+        mask[3:, 1] = 0.0
+        n = int(mask.sum())
+    mean = grads_after_one_update(learner(max_grad_norm=max_grad_norm), data, mask)
+    summed = grads_after_one_update(
+        learner(max_grad_norm=max_grad_norm, loss_reduction="sum"), data, mask
+    )
+    for k in mean:
+        assert th.allclose(summed[k], n * mean[k], rtol=1e-4, atol=1e-6), k
+    assert any(float(g.abs().max()) > 0 for g in mean.values())
+
+
+def test_sum_reduction_logs_the_mean_losses():
+    data = rollout_data(4, seed=2)
+    logs = []
+    for reduction in ("mean", "sum"):
+        m = model(learner(loss_reduction=reduction), 4)
+        fill(m, data)
+        m.train()
+        logs.append({k: v for k, v in m.logger.name_to_value.items() if "loss" in k})
+    assert logs[0] == logs[1] and logs[0]
+
+
+def test_no_clipping_equals_stock_with_an_infinite_norm():
+    """``max_grad_norm: null`` is SB3's ``inf``: stock SB3's clip is then a no-op."""
+    data = rollout_data(4, seed=3)
+    off = learner(max_grad_norm=None)
+    assert off.sb3_kwargs()["max_grad_norm"] == float("inf")
+    stock = train(model(off, 4, masked=False), data)  # SB3's clip_grad_norm_ with inf
+    masked = train(model(off, 4), data)  # the masked update skips the clip
+    assert_same(stock, masked, exact=True)
+    clipped = train(model(learner(max_grad_norm=0.5), 4), data)
+    assert_differ(clipped, masked)  # the clip was active in this rollout: the test can fail
+    with pytest.raises(ValueError, match="greater than 0"):
+        learner(max_grad_norm=0.0)
+
+
+@pytest.mark.parametrize(
+    ("kw", "cls"),
+    [
+        ({}, th.optim.RMSprop),
+        ({"optimizer": "rmsprop"}, th.optim.RMSprop),
+        ({"use_rms_prop": False}, th.optim.Adam),
+        ({"optimizer": "adam"}, th.optim.Adam),
+        ({"optimizer": "adam", "adam_eps": 1e-8}, th.optim.Adam),
+        ({"optimizer": "sgd"}, th.optim.SGD),
+    ],
+)
+def test_optimizer_choice_reaches_sb3(kw, cls):
+    lc = learner(**kw)
+    opt = model(lc, 2).policy.optimizer
+    assert type(opt) is cls
+    group = opt.param_groups[0]
+    assert group["lr"] == lc.learning_rate
+    if cls is th.optim.RMSprop:
+        assert (group["alpha"], group["eps"]) == (0.99, lc.rms_prop_eps)
+    elif cls is th.optim.Adam:
+        assert group["eps"] == lc.adam_eps
+    else:
+        assert group["momentum"] == 0
+
+
+def test_adam_is_what_use_rms_prop_false_always_was():
+    """``optimizer: adam`` = ``use_rms_prop: false`` = stock A2C(use_rms_prop=False), exactly."""
+    data = rollout_data(4, seed=4)
+    joint = LockstepWorld(BatchedSearchWorld(WORLD, 4, seed=0))
+    legacy = learner(use_rms_prop=False)
+    old = A2C(
+        "MlpPolicy",
+        joint.views[0],
+        policy_kwargs=policy_kwargs(learner()),  # no optimizer entries: SB3's own Adam
+        seed=3,
+        device="cpu",
+        **legacy.sb3_kwargs(),
+    )
+    old.set_logger(Logger(None, []))
+    expected = train(old, data)
+    assert_same(expected, train(model(legacy, 4), data), exact=True)
+    assert_same(expected, train(model(learner(optimizer="adam"), 4), data), exact=True)
+    assert_differ(expected, train(model(learner(optimizer="sgd"), 4), data))
+
+
+@pytest.mark.parametrize("optimizer", ["adam", "sgd"])
+def test_other_optimizers_save_and_load_with_their_state(optimizer):
+    lc = learner(optimizer=optimizer, loss_reduction="sum", max_grad_norm=None)
+    m = model(lc, 4)
+    train(m, rollout_data(4))
+    buf = io.BytesIO()
+    m.save(buf)
+    for cls in (A2C, MaskedA2C):
+        buf.seek(0)
+        loaded = cls.load(buf, device="cpu")
+        assert type(loaded.policy.optimizer) is type(m.policy.optimizer)
+        assert loaded.max_grad_norm == float("inf")
+        saved, got = m.policy.optimizer.state_dict(), loaded.policy.optimizer.state_dict()
+        assert saved["param_groups"] == got["param_groups"]
+        for k, v in saved["state"].items():
+            for name, x in v.items():
+                assert th.equal(th.as_tensor(x), th.as_tensor(got["state"][k][name])), name
+    assert loaded.loss_reduction == "sum"  # the masked class reads its option back
+    obs = np.random.default_rng(0).uniform(0, 1, (5, WORLD_OBS_DIM)).astype(np.float32)
+    a1, a2 = (x.predict(obs, deterministic=True)[0] for x in (m, loaded))
+    assert np.array_equal(a1, a2)
+
+
+def test_stock_class_refuses_sum_reduction():
+    with pytest.raises(ValueError, match="loss_reduction"):
+        model(learner(loss_reduction="sum"), 2, masked=False)

@@ -12,6 +12,14 @@ whole ``state_dict()`` (models with optimizers, worlds, views, RNG states) and t
 as an uninterrupted one (wall times aside). Ctrl-C therefore only raises a flag; the loop
 finishes its iteration, checkpoints and stops (a second Ctrl-C aborts at once, leaving the
 previous checkpoint).
+
+Hook: ``train_run(..., on_iteration=fn)`` (and ``resume_run``) calls ``fn(TrainProgress)``
+after every training iteration, once any checkpoint of that iteration is written. It can
+look at the current team (``progress.team()``, e.g. for a quick evaluation: the coordinator
+keeps its own random-generator states, so an evaluation there does not change the run) and
+stop the run by raising: the exception propagates out of ``train_run`` after the loop closes
+its files, the run folder keeping its last checkpoint (no final models, no summary). The
+tuner (``sweeps.tune``) uses it for pruning. Without a hook the run is unchanged.
 """
 
 from __future__ import annotations
@@ -33,6 +41,7 @@ from tqdm import tqdm
 from dronesearch.agents.baselines import make_teammates
 from dronesearch.agents.coordinator import Coordinator
 from dronesearch.agents.masked import NonFiniteError
+from dronesearch.agents.team import TeamPolicy
 from dronesearch.experiment import checkpoint as ckpt
 from dronesearch.experiment import records, rundir
 from dronesearch.experiment.config import ExperimentConfig
@@ -65,6 +74,29 @@ _clock = time.perf_counter
 """The trainer's clock (tests substitute a fake one to test time budgets exactly)."""
 
 
+@dataclass(frozen=True)
+class TrainProgress:
+    """What an ``on_iteration`` hook is told after each training iteration."""
+
+    run_dir: Path
+    world_steps: int
+    """Joint steps of all worlds so far."""
+    episodes: int
+    """Training episodes finished so far."""
+    elapsed_s: float
+    """Training wall time so far (over every start and resume)."""
+    finished: bool
+    """The budget is met: this is the last iteration (the final models come next)."""
+    checkpoint: Path | None
+    """The checkpoint written after this iteration, or None if none was."""
+    team: Callable[[], TeamPolicy]
+    """The current policies as a team (``Coordinator.team()``), built on call."""
+
+
+IterationHook = Callable[[TrainProgress], None]
+"""Called after every training iteration; raise to stop the run (see the module docstring)."""
+
+
 CoordinatorFactory = Callable[..., Coordinator]
 """Builds the coordinator: ``Coordinator`` itself, or anything called with its arguments
 that gives an object with its interface (tests pass a fake; a subclass changes behaviour)."""
@@ -78,11 +110,13 @@ def train_run(
     progress: bool = True,
     command: list[str] | None = None,
     coordinator: CoordinatorFactory = Coordinator,
+    on_iteration: IterationHook | None = None,
 ) -> Path:
     """Train a team from ``cfg`` in a new run folder (under ``out`` or exactly ``run_dir``).
 
     Returns the run folder. Raises ``TrainingInterruptedError`` on Ctrl-C (after checkpointing)
-    and ``TrainingDivergedError`` (a ``UserError``) on NaN/inf.
+    and ``TrainingDivergedError`` (a ``UserError``) on NaN/inf. ``on_iteration`` is called
+    after every iteration (see the module docstring); whatever it raises stops the run.
     """
     run_dir = (
         rundir.prepare_run_dir(run_dir) if run_dir is not None else rundir.new_run_dir(cfg, out)
@@ -92,7 +126,7 @@ def train_run(
     rundir.write_meta(run_dir, cfg)
     if progress:
         tqdm.write(f"run folder: {run_dir}", file=sys.stderr)
-    _Trainer(cfg, run_dir, progress, coordinator).run(None)
+    _Trainer(cfg, run_dir, progress, coordinator, on_iteration).run(None)
     return run_dir
 
 
@@ -101,14 +135,18 @@ def resume_run(
     progress: bool = True,
     command: list[str] | None = None,
     coordinator: CoordinatorFactory = Coordinator,
+    on_iteration: IterationHook | None = None,
 ) -> Path:
-    """Continue the run in ``run_dir`` from its newest checkpoint, with its own config."""
+    """Continue the run in ``run_dir`` from its newest checkpoint, with its own config.
+
+    ``on_iteration`` as for ``train_run``.
+    """
     cfg, path, state = rundir.check_resumable(run_dir)
     rundir.append_command(run_dir, command if command is not None else ["(resume from Python)"])
     rundir.note_resume(run_dir)
     if progress:
         tqdm.write(f"resuming {run_dir} from {path.name}", file=sys.stderr)
-    _Trainer(cfg, run_dir, progress, coordinator).run(state)
+    _Trainer(cfg, run_dir, progress, coordinator, on_iteration).run(state)
     return run_dir
 
 
@@ -142,9 +180,11 @@ class _Trainer:
         run_dir: Path,
         progress: bool,
         coordinator: CoordinatorFactory,
+        on_iteration: IterationHook | None = None,
     ) -> None:
         self.cfg, self.run_dir, self.progress = cfg, run_dir, progress
         self.make_coordinator = coordinator
+        self.on_iteration = on_iteration
         self.tc = cfg.train
         self.loop = LoopState()
         self.last_ckpt: Path | None = None
@@ -226,21 +266,38 @@ class _Trainer:
                         ws = res.world_steps / dt_it
                         board.throughput(ws, ws * n_agents, coord.world_steps)
                     finished = self._budget_met()
+                    checkpointed = False
                     if coord.world_steps >= next_ckpt or finished or interrupted[0]:
                         loop.finished = finished
                         metrics.flush()
                         if board is not None:
                             board.flush()
                         self._checkpoint()
+                        checkpointed = True
                         next_ckpt = (coord.world_steps // every + 1) * every
                     session_rate = (coord.world_steps - session_steps0) / max(now - t0, 1e-9)
                     self._update_bar(bar, res, session_rate)
                     if interrupted[0] and not finished:
                         raise TrainingInterruptedError(self.run_dir, self.last_ckpt, saved=True)
+                    if self.on_iteration is not None:  # its time is not training time
+                        t0 += self._call_hook(finished, self.last_ckpt if checkpointed else None)
             except KeyboardInterrupt:  # second Ctrl-C: abort now, keep the last checkpoint
                 raise TrainingInterruptedError(self.run_dir, self.last_ckpt, saved=False) from None
             finally:
                 bar.close()
+
+    def _call_hook(self, finished: bool, checkpoint: Path | None) -> float:
+        """Tell ``on_iteration`` where training stands (it may raise); returns its duration."""
+        assert self.on_iteration is not None
+        start = _clock()
+        self.on_iteration(
+            TrainProgress(
+                run_dir=self.run_dir, world_steps=self.coord.world_steps,
+                episodes=self.loop.episodes, elapsed_s=self.loop.elapsed_s, finished=finished,
+                checkpoint=checkpoint, team=self.coord.team,
+            )
+        )  # fmt: skip
+        return _clock() - start
 
     def _budget_met(self) -> bool:
         tc, loop = self.tc, self.loop

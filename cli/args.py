@@ -1,0 +1,51 @@
+"""Argument types shared by the commands: bounded, finite numbers with one-line errors.
+
+argparse turns an ``ArgumentTypeError`` into a usage message and exit status 2, so a bad
+number never reaches the work (``render --scale 1e9``, ``bench --seconds nan``, a negative
+seed) and never becomes a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections.abc import Callable
+
+MAX_SEED = 2**32 - 1
+"""numpy's seed sequences take any non-negative integer; SB3 and torch want 32 bits."""
+
+
+def bounded_int(low: int, high: int) -> Callable[[str], int]:
+    """An argparse type: a whole number in ``[low, high]``."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"must be in [{low}, {high}], got {value}")
+        return value
+
+    return parse
+
+
+def bounded_float(low: float, high: float) -> Callable[[str], float]:
+    """An argparse type: a finite number in ``[low, high]``."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not math.isfinite(value) or not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"must be a number in [{low}, {high}], got {text}")
+        return value
+
+    return parse
+
+
+positive_int = bounded_int(1, 10**9)
+"""A whole number >= 1 (counts of episodes, steps, windows)."""
+seed_int = bounded_int(0, MAX_SEED)
+"""A seed: a whole number in [0, 2**32 - 1]."""

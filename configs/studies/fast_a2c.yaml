@@ -1,0 +1,36 @@
+# The headline search: DA2C's settings in the paper's world (3 drones x 3 targets, the fast
+# config's base), each trial trained for 3 M world-steps (a quarter of fast.yaml's budget)
+# and scored by its learned team acting greedily on 200 fresh episodes (seed 777, apart from
+# eval.seed). TPE as RL Zoo does for SB3, with median pruning on 3 intermediate greedy
+# evaluations of 50 episodes. About an hour on 2 cores (--workers 2: 3 to 3.5 minutes per
+# trial on each worker, measured over the first trials), less once pruning starts:
+#   dronesearch tune configs/studies/fast_a2c.yaml [--workers 2] [--trials 40]
+#   dronesearch train runs/studies/fast_a2c/best.yaml --set train.total_steps=12500000
+name: fast_a2c
+description: "DA2C on fast.yaml: learning rate and schedule, entropy, n_steps, GAE, scale, worlds, features, widths"
+base: ../fast.yaml
+overrides:
+  train.total_steps: 3000000
+space:
+  learner.learning_rate: {type: float, low: 3.0e-4, high: 3.0e-3, log: true}
+  learner.learning_rate_schedule: {type: categorical, choices: [constant, linear]}
+  learner.ent_coef: {type: float, low: 0.0, high: 0.02}
+  # null: a constant entropy weight; a number: linear decay from ent_coef to it
+  learner.ent_coef_final: {type: categorical, choices: [null, 0.0, 0.002]}
+  learner.n_steps: {type: int, low: 8, high: 64, log: true}
+  learner.gae_lambda: {type: categorical, choices: [0.9, 0.95, 0.98, 1.0]}
+  learner.normalize_advantage: {type: categorical, choices: [false, true]}
+  learner.reward_scale: {type: float, low: 0.003, high: 0.03, log: true}
+  train.n_worlds: {type: categorical, choices: [64, 128, 256]}
+  world.observation.features: {type: categorical, choices: [[paper, time], [paper, time, coverage]]}
+  learner.policy_kwargs.net_arch:
+    type: categorical
+    choices:
+      - {pi: [64, 64], vf: [64, 64]}
+      - {pi: [200, 100], vf: [200, 100]}
+      - {pi: [256, 256], vf: [256, 256]}
+trials: 20
+seeds: [0]
+objective: {episodes: 200, deterministic: true, seed: 777}
+pruning: {evaluations: 3, episodes: 50, startup_trials: 3}
+sampler: {type: tpe, seed: 0}

@@ -1,0 +1,153 @@
+"""Bad input gets a clear one-line error, exit status 2 and no traceback, and changes nothing.
+
+Table-driven: each row is a command line (run in-process through the ``dronesearch``
+dispatcher, as the console script does), the text the error must contain, and the exit
+status. Every row also checks that the output folder given to the command stays untouched.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from dronesearch.cli.main import main
+
+ROOT = Path(__file__).resolve().parents[1]
+SMOKE = str(ROOT / "configs" / "smoke.yaml")
+FIG5 = str(ROOT / "configs" / "sweeps" / "fig5_training.yaml")
+
+# (id, argv with {out} and {cfg} placeholders, expected text in stderr)
+CASES: list[tuple[str, list[str], str]] = [
+    # --- config values, through --set (validated before any folder is made)
+    ("bool-as-int", ["train", SMOKE, "--set", "world.n_drones=true"], "world.n_drones: True"),
+    ("bool-as-float", ["train", SMOKE, "--set", "learner.ent_coef=false"], "learner.ent_coef"),
+    ("inf-area", ["train", SMOKE, "--set", "world.area_width_m=.inf"], "world.area_width_m: inf"),
+    (
+        "nan-camera",
+        ["train", SMOKE, "--set", "world.camera.range_m=.nan"],
+        "world.camera.range_m: nan",
+    ),
+    ("inf-budget", ["train", SMOKE, "--set", "train.time_budget_s=.inf"], "must be finite"),
+    ("negative-seed", ["train", SMOKE, "--seed", "-3"], "--seed: must be in [0, "),
+    ("huge-seed", ["train", SMOKE, "--seed", str(2**40)], "--seed: must be in [0, "),
+    ("name-escapes", ["train", SMOKE, "--set", "name=../escaped"], "name: '../escaped'"),
+    ("name-with-slash", ["train", SMOKE, "--set", "name=a/b"], "name: 'a/b'"),
+    ("name-too-long", ["train", SMOKE, "--set", "name=" + "x" * 300], "String should match"),
+    ("name-hidden", ["train", SMOKE, "--set", "name=.hidden"], "name: '.hidden'"),
+    ("unknown-key", ["train", SMOKE, "--set", "world.n_drone=3"], "did you mean 'n_drones'"),
+    ("bad-override", ["train", SMOKE, "--set", "world"], "must look like key.path=value"),
+    ("eval-seed-bool", ["eval", "--config", SMOKE, "--set", "eval.seed=true"], "eval.seed: True"),
+    ("duplicate-key", ["train", "{dup}"], "duplicate key 'n_drones'"),
+    ("non-utf8", ["train", "{latin1}"], "cannot read the config"),
+    ("missing-config", ["train", "{out}/nope.yaml"], "config file not found"),
+    # --- command-line numbers
+    (
+        "render-scale",
+        ["render", "--config", SMOKE, "--scale", "1e9", "--out", "{out}/a.gif"],
+        "--scale: must be a number in",
+    ),
+    (
+        "render-fps-nan",
+        ["render", "--config", SMOKE, "--fps", "nan", "--out", "{out}/a.gif"],
+        "--fps: must be a number in",
+    ),
+    (
+        "render-seed",
+        ["render", "--config", SMOKE, "--seed", "-1", "--out", "{out}/a.gif"],
+        "--seed: must be in",
+    ),
+    (
+        "render-episode",
+        ["render", "--config", SMOKE, "--episode", "-2", "--out", "{out}/a.gif"],
+        "--episode: must be in",
+    ),
+    ("bench-seconds-nan", ["bench", "--seconds", "nan"], "--seconds: must be a number"),
+    ("bench-seconds-zero", ["bench", "--seconds", "0"], "--seconds: must be a number"),
+    ("bench-worlds-huge", ["bench", "--worlds", "1000000000000"], "every --worlds entry"),
+    ("bench-worlds-text", ["bench", "--worlds", "1,x"], "--worlds must be comma-separated"),
+    ("bench-seed", ["bench", "--seed", "-5"], "--seed: must be in"),
+    (
+        "eval-n-worlds",
+        ["eval", "--config", SMOKE, "--n-worlds", "1000000000"],
+        "--n-worlds: must be in",
+    ),
+    ("eval-episodes-zero", ["eval", "--config", SMOKE, "--episodes", "0"], "--episodes: must be"),
+    ("eval-seed", ["eval", "--config", SMOKE, "--seed", "-1"], "--seed: must be in"),
+    ("eval-policy", ["eval", "--config", SMOKE, "--policies", "bogus"], "unknown policy 'bogus'"),
+    (
+        "sweep-cpus-nan",
+        ["sweep", FIG5, "--cpus-per-trial", "nan", "--out", "{out}"],
+        "--cpus-per-trial: must be a number",
+    ),
+    ("sweep-workers", ["sweep", FIG5, "--workers", "0", "--out", "{out}"], "--workers: must be"),
+    ("plot-window", ["plot", "{out}", "--window", "0"], "--window: must be in"),
+    ("demo-steps", ["demo", "--steps", "0", "--out", "{out}/demo"], "--steps: must be in"),
+    ("unknown-command", ["trian"], "unknown command 'trian'"),
+]
+
+
+BIG = [
+    (
+        "huge-buffers",
+        ["train", SMOKE, "--set", "train.n_worlds=65536", "--set", "learner.n_steps=8192"],
+        "GiB",
+    ),
+    (
+        "tiny-cells",
+        [
+            "train",
+            SMOKE,
+            "--set",
+            "world.area_width_m=10000",
+            "--set",
+            "world.area_height_m=10000",
+            "--set",
+            "world.observation.coverage_cell_m=0.5",
+        ],
+        "coverage cells",
+    ),
+    (
+        "negative-width",
+        ["train", SMOKE, "--set", "learner.policy_kwargs.net_arch.pi=[-5]"],
+        "net_arch.pi.0",
+    ),
+    ("too-many-drones", ["train", SMOKE, "--set", "world.n_drones=100000"], "world.n_drones"),
+    ("huge-threads", ["train", SMOKE, "--set", "train.torch_threads=100000"], "torch_threads"),
+    ("huge-n-steps", ["train", SMOKE, "--set", "learner.n_steps=100000000"], "learner.n_steps"),
+    ("huge-area", ["train", SMOKE, "--set", "world.area_width_m=1e12"], "area_width_m"),
+    ("huge-camera", ["train", SMOKE, "--set", "world.camera.range_m=1e9"], "range_m"),
+]
+CASES += BIG
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+
+
+@pytest.mark.parametrize(("argv", "needle"), [c[1:] for c in CASES], ids=[c[0] for c in CASES])
+def test_bad_input_is_refused_cleanly(argv, needle, tmp_path, capsys, monkeypatch):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "keep.txt").write_text("already here")
+    dup = tmp_path / "dup.yaml"
+    dup.write_text("world:\n  n_drones: 3\n  n_drones: 4\n")
+    latin1 = tmp_path / "latin1.yaml"
+    latin1.write_bytes("name: caf\xe9\n".encode("latin-1"))
+    monkeypatch.chdir(tmp_path)  # anything written by mistake lands here, and is checked
+    before = _files(tmp_path)
+    args = [a.format(out=out, dup=dup, latin1=latin1) for a in argv]
+    try:
+        status = main(args)
+    except SystemExit as exc:  # argparse's usage errors exit 2 from inside the command
+        status = exc.code
+    err = capsys.readouterr().err
+    assert status == 2, err
+    assert needle in err
+    assert "Traceback" not in err
+    assert _files(tmp_path) == before
+    assert sum("error" in line for line in err.splitlines()) == 1  # one message, not a dump
+
+
+def test_there_are_many_cases():
+    assert len(CASES) >= 35
