@@ -7,30 +7,29 @@
 #   dronesearch tune configs/studies/fast_a2c.yaml [--workers 2] [--trials 40]
 #   dronesearch train runs/studies/fast_a2c/best.yaml --set train.total_steps=12500000
 name: fast_a2c
-description: "DA2C on fast.yaml: learning rate and schedule, entropy, n_steps, GAE, scale, worlds, features, widths"
+description: "DA2C on fast.yaml: learning rate and schedule, entropy and its decay, n_steps, GAE, advantage normalisation, worlds, widths"
 base: ../fast.yaml
 overrides:
   train.total_steps: 3000000
 space:
-  learner.learning_rate: {type: float, low: 3.0e-4, high: 3.0e-3, log: true}
+  learner.learning_rate: {type: float, low: 5.0e-4, high: 3.0e-3, log: true}
   learner.learning_rate_schedule: {type: categorical, choices: [constant, linear]}
-  learner.ent_coef: {type: float, low: 0.0, high: 0.02}
+  learner.ent_coef: {type: float, low: 0.002, high: 0.02, log: true}
   # null: a constant entropy weight; a number: linear decay from ent_coef to it
   learner.ent_coef_final: {type: categorical, choices: [null, 0.0, 0.002]}
-  learner.n_steps: {type: int, low: 8, high: 64, log: true}
+  learner.n_steps: {type: categorical, choices: [8, 16, 32]}
   learner.gae_lambda: {type: categorical, choices: [0.9, 0.95, 0.98, 1.0]}
   learner.normalize_advantage: {type: categorical, choices: [false, true]}
-  learner.reward_scale: {type: float, low: 0.003, high: 0.03, log: true}
   train.n_worlds: {type: categorical, choices: [64, 128, 256]}
-  world.observation.features: {type: categorical, choices: [[paper, time], [paper, time, coverage]]}
   learner.policy_kwargs.net_arch:
     type: categorical
     choices:
       - {pi: [64, 64], vf: [64, 64]}
       - {pi: [200, 100], vf: [200, 100]}
       - {pi: [256, 256], vf: [256, 256]}
-trials: 20
-seeds: [0]
+trials: 30
+# Seed 1: the seed on which fast.yaml's greedy team did worst (2262 over 5 seeds' 2545).
+seeds: [1]
 objective: {episodes: 200, deterministic: true, seed: 777}
 pruning: {evaluations: 3, episodes: 50, startup_trials: 3}
 sampler: {type: tpe, seed: 0}
