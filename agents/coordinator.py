@@ -79,6 +79,29 @@ __all__ = ["Coordinator", "IterationResult", "NonFiniteError", "ReturnNormalizer
 STATE_VERSION = 1
 
 
+MAX_PARAMETER = 1e6
+"""A weight beyond this is a diverged network, even while its losses are finite (a learning
+rate of 1e30 gives finite losses and weights of 1e30, then NaN action probabilities)."""
+
+
+def check_policy_is_finite(model: OnPolicyAlgorithm) -> None:
+    """Raise ``NonFiniteError`` if an update left the policy unusable.
+
+    Losses are checked inside ``train()``; here the parameters (finite and below
+    ``MAX_PARAMETER``) and the action probabilities on the current observations, so that a
+    checkpoint is only ever written from a model that can still act.
+    """
+    with th.no_grad():
+        for name, param in model.policy.named_parameters():
+            if not bool(th.isfinite(param).all()) or float(param.abs().max()) > MAX_PARAMETER:
+                raise NonFiniteError(f"parameter {name} diverged (max |w| = {param.abs().max()})")
+        obs = obs_as_tensor(model._last_obs, model.device)  # type: ignore[arg-type]
+        dist = model.policy.get_distribution(obs).distribution
+        probs = getattr(dist, "probs", None)
+        if probs is not None and not bool(th.isfinite(probs).all()):
+            raise NonFiniteError("action probabilities are not finite after the update")
+
+
 @dataclass
 class IterationResult:
     """What one ``train_iteration`` did.
@@ -337,6 +360,7 @@ class Coordinator:
                 model.dump_logs(self.iteration)
             try:
                 model.train()
+                check_policy_is_finite(model)
             except NonFiniteError as exc:
                 raise NonFiniteError(f"{lrn.name} at tick {self.ticks}: {exc}") from exc
             for key, value in model.logger.name_to_value.items():

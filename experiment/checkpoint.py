@@ -14,6 +14,7 @@ import os
 import pickle
 import re
 import tempfile
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -39,6 +40,19 @@ def list_checkpoints(folder: Path) -> list[Path]:
         return []
     found = [p for p in folder.iterdir() if _NAME.match(p.name)]
     return sorted(found, key=lambda p: p.name)
+
+
+def remove_temporaries(folder: Path) -> list[Path]:
+    """Delete temporary files a killed writer left in ``folder``; returns what was removed.
+
+    Call it with the run's lock held: then no other writer can be in the middle of a write.
+    """
+    if not folder.is_dir():
+        return []
+    stale = [p for p in folder.iterdir() if p.name.startswith(".tmp-ckpt_")]
+    for p in stale:
+        p.unlink(missing_ok=True)
+    return stale
 
 
 def save_checkpoint(folder: Path, world_steps: int, state: dict[str, Any], keep: int) -> Path:
@@ -87,8 +101,8 @@ def load_checkpoint(path: Path) -> dict[str, Any]:
     try:
         with path.open("rb") as fh:
             state = pickle.load(fh)
-    except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError) as exc:
-        raise CheckpointError(f"checkpoint {path} is unreadable: {exc}") from None
+    except Exception as exc:  # garbage can fail unpickling in any way (ValueError, KeyError...)
+        raise CheckpointError(f"checkpoint {path} is unreadable: {exc!r}") from None
     if not isinstance(state, dict) or state.get("format") != FORMAT:
         raise CheckpointError(f"checkpoint {path} is not a format-{FORMAT} dronesearch checkpoint")
     return state
@@ -102,7 +116,15 @@ def load_latest(folder: Path) -> tuple[Path, dict[str, Any]]:
     errors = []
     for path in reversed(candidates):
         try:
-            return path, load_checkpoint(path)
+            state = load_checkpoint(path)
         except CheckpointError as exc:
             errors.append(str(exc))
+            continue
+        if errors:
+            warnings.warn(
+                f"skipped {len(errors)} unreadable newer checkpoint(s); using {path.name}:\n  "
+                + "\n  ".join(errors),
+                stacklevel=2,
+            )
+        return path, state
     raise CheckpointError("no readable checkpoint:\n  " + "\n  ".join(errors))

@@ -6,7 +6,11 @@ torch, so the thin CLIs can catch them cheaply.
 
 from __future__ import annotations
 
+import signal
 from pathlib import Path
+
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+"""Ctrl-C, ``kill`` and a closed terminal all stop a run or a sweep the same way."""
 
 
 class UserError(Exception):

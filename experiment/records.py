@@ -119,8 +119,10 @@ class MetricsLog:
                         break
                     kept.append(line)
         if len(kept) < keep_lines:
-            raise ValueError(
-                f"{self.path} has {len(kept)} lines but the checkpoint expects {keep_lines}"
+            raise UserError(
+                f"{self.path} has {len(kept)} of the {keep_lines} episode lines the checkpoint "
+                "covers: it was deleted or cut after the run stopped. Restore it (the run's "
+                "metrics and plots need every line) or start a new run; nothing was changed."
             )
         self.path.write_text("".join(kept))
         self.lines = keep_lines

@@ -24,6 +24,7 @@ import json
 import platform
 import shlex
 import subprocess
+import warnings
 from collections.abc import Sequence
 from importlib import metadata
 from pathlib import Path
@@ -44,6 +45,7 @@ from dronesearch.experiment.records import (
     MetricsLog,
     read_json,
     read_jsonl,
+    write_json,
 )
 
 CONFIG = "config.yaml"
@@ -85,14 +87,19 @@ def new_run_dir(cfg: ExperimentConfig, out: Path) -> Path:
     """Create ``out/{name}__seed{seed}__{YYYYmmdd-HHMMSS}`` (suffixed if it exists)."""
     stamp = dt.datetime.now().strftime("%Y%m%d-%H%M%S")
     base = f"{cfg.name}__seed{cfg.seed}__{stamp}"
-    out.mkdir(parents=True, exist_ok=True)
-    for k in range(1000):
-        path = out / (base if k == 0 else f"{base}-{k}")
-        try:
-            path.mkdir()
-        except FileExistsError:
-            continue
-        return path
+    if out.exists() and not out.is_dir():
+        raise UserError(f"--out {out} is a file, not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        for k in range(1000):
+            path = out / (base if k == 0 else f"{base}-{k}")
+            try:
+                path.mkdir()
+            except FileExistsError:
+                continue
+            return path
+    except OSError as exc:
+        raise UserError(f"cannot create a run folder under {out}: {exc.strerror or exc}") from None
     raise UserError(f"could not create a fresh run folder under {out}")
 
 
@@ -103,7 +110,10 @@ def prepare_run_dir(path: Path) -> Path:
             f"{path} already holds a run; continue it with `dronesearch train --resume {path}` "
             "or choose another folder"
         )
-    path.mkdir(parents=True, exist_ok=True)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UserError(f"cannot create the run folder {path}: {exc.strerror or exc}") from None
     return path
 
 
@@ -169,14 +179,21 @@ def write_meta(run_dir: Path, cfg: ExperimentConfig) -> dict[str, Any]:
 
 
 def note_resume(run_dir: Path) -> None:
-    """Record a resume in ``meta.json``."""
+    """Record a resume in ``meta.json``.
+
+    A damaged ``meta.json`` is kept beside the new one as ``meta.json.damaged`` (with a
+    warning), never silently replaced.
+    """
     path = run_dir / META
-    try:
-        meta = json.loads(path.read_text())
-    except (OSError, ValueError):
-        meta = {}
+    meta = read_json(path)
+    if meta is None:
+        if path.exists():
+            damaged = path.with_name(META + ".damaged")
+            path.replace(damaged)
+            warnings.warn(f"{path} was unreadable; kept as {damaged.name}", stacklevel=2)
+        meta = {"package": "dronesearch", "note": "provenance lost before this resume"}
     meta.setdefault("resumed_utc", []).append(utc_now())
-    path.write_text(json.dumps(meta, indent=2) + "\n")
+    write_json(path, meta)
 
 
 def read_summary(run_dir: Path) -> dict[str, Any] | None:
@@ -221,9 +238,12 @@ def check_resumable(run_dir: Path) -> tuple[ExperimentConfig, Path, dict[str, An
     try:
         path, state = ckpt.load_latest(run_dir / CHECKPOINTS)
     except ckpt.CheckpointError as exc:
-        raise UserError(
-            f"cannot resume {run_dir}: {exc} (it stopped before its first checkpoint)"
-        ) from None
+        why = (
+            "every checkpoint is unreadable; start a new run"
+            if ckpt.list_checkpoints(run_dir / CHECKPOINTS)
+            else "it stopped before its first checkpoint"
+        )
+        raise UserError(f"cannot resume {run_dir}: {exc} ({why})") from None
     # Both sides through today's config types, so a key added since (with its default)
     # is no change.
     stored = state.get("config")
@@ -241,12 +261,29 @@ def check_resumable(run_dir: Path) -> tuple[ExperimentConfig, Path, dict[str, An
             f"trained with (changed: {diff}). A resumed run keeps its config; to train with "
             "another config start a new run."
         )
+    need = int(state["loop"].get("metrics_lines", 0))
+    have = _count_lines(run_dir / METRICS)
+    if have < need:
+        raise UserError(
+            f"cannot resume {run_dir}: {METRICS} has {have} of the {need} episode lines its "
+            f"checkpoint {path.name} covers (deleted or cut after the run stopped). Restore "
+            "the file, or start a new run; nothing was changed."
+        )
     if state["loop"].get("finished") and _completed(run_dir):
         raise UserError(
             f"{run_dir} already finished its budget; nothing to resume (a resumed run keeps "
             "its config and budget: to train longer, start a new run)"
         )
     return cfg, path, state
+
+
+def _count_lines(path: Path) -> int:
+    """Complete lines of a text file (0 if it is missing)."""
+    try:
+        with path.open("rb") as fh:
+            return sum(1 for line in fh if line.endswith(b"\n"))
+    except FileNotFoundError:
+        return 0
 
 
 def _completed(run_dir: Path) -> bool:

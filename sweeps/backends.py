@@ -16,9 +16,11 @@ if the worker itself died (the trial function records its own errors and does no
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import multiprocessing
 import os
+import signal
 import socket
 import sys
 from collections.abc import Callable, Iterator, Sequence
@@ -54,15 +56,28 @@ def thread_env(threads: int) -> dict[str, str]:
 
 
 def limit_threads(threads: int) -> None:
-    """Cap this process's native thread pools; torch reads these variables when imported.
+    """Start a pool worker: cap its native thread pools; keep terminal signals away.
 
-    The trainer also calls ``torch.set_num_threads(train.torch_threads)``; if torch is
-    already imported here, it is capped now too.
+    Torch reads the thread variables when imported; the trainer also calls
+    ``torch.set_num_threads(train.torch_threads)``, and if torch is already imported here it
+    is capped now too. The worker leaves the terminal's process group and ignores SIGINT
+    while idle, so a Ctrl-C reaches only the sweep's driver, which then stops each worker
+    exactly once (``stop_workers``); a training run installs its own handler meanwhile.
     """
+    os.setpgrp()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     os.environ.update(thread_env(threads))
     torch = sys.modules.get("torch")
     if torch is not None:
         torch.set_num_threads(threads)
+
+
+def stop_workers(pool: ProcessPoolExecutor) -> None:
+    """Send SIGINT once to every live worker of ``pool`` (a training run checkpoints on it)."""
+    for proc in list(getattr(pool, "_processes", {}).values()):  # no public API for this
+        if proc.is_alive() and proc.pid is not None:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(proc.pid, signal.SIGINT)
 
 
 def default_workers() -> int:
@@ -109,17 +124,24 @@ class LocalBackend:
             initializer=limit_threads,
             initargs=(self.threads,),
         )
+        pending: dict[Future[dict[str, Any]], T] = {}
         try:
-            pending: dict[Future[dict[str, Any]], T] = {pool.submit(fn, t): t for t in tasks}
+            pending = {pool.submit(fn, t): t for t in tasks}
             while pending:
                 done, _ = wait(pending, return_when=FIRST_COMPLETED)
                 for future in done:
                     task = pending.pop(future)
                     error = future.exception()
                     yield task, (error if error is not None else future.result())
+        except BaseException:
+            # Stopping (Ctrl-C, SIGTERM, SIGHUP, a closed generator): queued trials are
+            # dropped, running ones get one SIGINT (they checkpoint and stop), and the pool's
+            # processes are waited for, so none of the sweep outlives it.
+            for future in pending:
+                future.cancel()
+            stop_workers(pool)
+            raise
         finally:
-            # On Ctrl-C or a closed generator, drop queued trials; running ones are killed
-            # with the pool and resume from their checkpoints on the next run.
             pool.shutdown(wait=True, cancel_futures=True)
 
 

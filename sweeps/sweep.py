@@ -23,21 +23,26 @@ from __future__ import annotations
 
 import functools
 import shutil
+import signal
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from types import FrameType
 from typing import Any
 
 from dronesearch.experiment import records, rundir
 from dronesearch.experiment.config import ExperimentConfig, diff_key_paths
-from dronesearch.experiment.errors import UserError
+from dronesearch.experiment.errors import STOP_SIGNALS, TrainingInterruptedError, UserError
+from dronesearch.experiment.lock import folder_lock
 from dronesearch.sweeps.backends import Backend
 from dronesearch.sweeps.layout import (
     ERROR_FILE,
     RESULT_FILE,
     RUN_DIR,
+    STOP_FILE,
     SWEEP_FILE,
     TRIAL_FILE,
     TRIALS_DIR,
@@ -103,13 +108,18 @@ def tasks_for(sweep: Sweep, sweep_dir: Path) -> list[TrialTask]:
 
 
 def trial_state(task: TrialTask) -> str:
-    """``done`` (result ok), ``failed``, ``resume`` (has a checkpoint) or ``new``."""
+    """``done`` (result ok), ``failed``, ``resume`` (has a checkpoint) or ``new``.
+
+    An interrupted trial without a checkpoint yet is ``new`` again.
+    """
     result = records.read_json(task.trial_dir / RESULT_FILE)
     if result is not None and result.get("status") == "ok":
         return "done"
     if rundir.has_checkpoint(task.trial_dir / RUN_DIR):
         return "resume"
-    return "failed" if result is not None else "new"
+    if result is None or result.get("status") == "interrupted":
+        return "new"
+    return "failed"
 
 
 def run_sweep(
@@ -120,14 +130,33 @@ def run_sweep(
     only: Callable[[str], bool] | None = None,
     log: Callable[[str], None] = print,
 ) -> SweepOutcome:
-    """Run the trials of ``sweep`` not yet done into ``out/<name>`` and write the summary."""
-    from dronesearch.sweeps.report import write_report  # lazy import: matplotlib is slow to import
+    """Run the trials of ``sweep`` not yet done into ``out/<name>`` and write the summary.
 
+    One driver per sweep folder (a lock). SIGINT, SIGTERM and SIGHUP stop the whole sweep:
+    no new trial starts, running trials checkpoint and are recorded as interrupted, every
+    worker process ends, and ``KeyboardInterrupt`` is raised once the summary is written.
+    """
     sweep_dir = Path(out) / sweep.spec.name
     tasks = [t for t in tasks_for(sweep, sweep_dir) if only is None or only(t.trial_id)]
     if not tasks:
         raise UserError(f"no trial of {sweep.path} matches --only")
     check_stale(tasks)
+    with folder_lock(sweep_dir, "sweep folder"), _stop_on_signals(sweep_dir):
+        return _run_locked(sweep, sweep_dir, tasks, backend, trial_fn, log)
+
+
+def _run_locked(
+    sweep: Sweep,
+    sweep_dir: Path,
+    tasks: list[TrialTask],
+    backend: Backend,
+    trial_fn: TrialFn | None,
+    log: Callable[[str], None],
+) -> SweepOutcome:
+    """The body of ``run_sweep``, with the sweep folder's lock held."""
+    from dronesearch.sweeps.report import write_report  # lazy import: matplotlib is slow to import
+
+    (sweep_dir / STOP_FILE).unlink(missing_ok=True)  # left by an earlier, stopped driver
     (sweep_dir / TRIALS_DIR).mkdir(parents=True, exist_ok=True)
     (sweep_dir / SWEEP_FILE).write_text(sweep.text)
 
@@ -165,6 +194,29 @@ def run_sweep(
     return outcome_
 
 
+@contextmanager
+def _stop_on_signals(sweep_dir: Path) -> Iterator[None]:
+    """Turn SIGINT, SIGTERM and SIGHUP into ``KeyboardInterrupt``.
+
+    The folder is first marked as stopping, so that no worker starts another trial.
+    """
+
+    def handler(signum: int, frame: FrameType | None) -> None:
+        (sweep_dir / STOP_FILE).touch()
+        raise KeyboardInterrupt
+
+    try:
+        previous = {s: signal.signal(s, handler) for s in STOP_SIGNALS}
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        for s, old in previous.items():
+            signal.signal(s, old)
+
+
 def check_stale(tasks: list[TrialTask]) -> None:
     """Refuse to mix results: an existing trial folder must have been run with the same config."""
     stale = []
@@ -194,13 +246,27 @@ def execute_trial(task: TrialTask, trial_fn: TrialFn) -> dict[str, Any]:
         (task.trial_dir / name).unlink(missing_ok=True)
     trial_info = {k: v for k, v in asdict(task).items() if k != "trial_dir"}
     records.write_json(task.trial_dir / TRIAL_FILE, trial_info)
+    if (task.trial_dir.parent.parent / STOP_FILE).exists():  # the sweep is being stopped
+        return _record(task, "interrupted", None, {"error": "the sweep was stopped first"})
     start = time.perf_counter()
     try:
         metrics = trial_fn(task)
+    except TrainingInterruptedError as exc:  # stopped with the sweep: resumes on a rerun
+        return _record(task, "interrupted", time.perf_counter() - start, {"error": str(exc)})
     except Exception as exc:  # a failing trial must not stop the sweep
         return record_failure(task, exc, wall_time_s=time.perf_counter() - start)
     result = _base_result(task, "ok", time.perf_counter() - start)
     result.update(metrics)
+    records.write_json(task.trial_dir / RESULT_FILE, result)
+    return result
+
+
+def _record(
+    task: TrialTask, status: str, wall_time_s: float | None, extra: dict[str, Any]
+) -> dict[str, Any]:
+    """Write a ``result.json`` with this status and extra fields."""
+    result = _base_result(task, status, wall_time_s)
+    result.update(extra)
     records.write_json(task.trial_dir / RESULT_FILE, result)
     return result
 

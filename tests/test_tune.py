@@ -106,7 +106,7 @@ def test_bad_top_level_keys_and_a_missing_step_budget(tmp_path):
 
 def test_the_headline_study_file_is_valid():
     study = load_study(ROOT / "configs" / "studies" / "fast_a2c.yaml")
-    assert study.spec.trials == 20 and study.spec.objective.episodes == 200
+    assert study.spec.trials == 30 and study.spec.objective.episodes == 200
     cfg = trial_config(study, {}, 0)
     assert (cfg.world.n_drones, cfg.world.n_targets, cfg.train.total_steps) == (3, 3, 3_000_000)
     assert {"learner.policy_kwargs.net_arch", "train.n_worlds"} <= set(study.spec.space)

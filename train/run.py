@@ -45,7 +45,12 @@ from dronesearch.agents.team import TeamPolicy
 from dronesearch.experiment import checkpoint as ckpt
 from dronesearch.experiment import records, rundir
 from dronesearch.experiment.config import ExperimentConfig
-from dronesearch.experiment.errors import TrainingDivergedError, TrainingInterruptedError
+from dronesearch.experiment.errors import (
+    STOP_SIGNALS,
+    TrainingDivergedError,
+    TrainingInterruptedError,
+)
+from dronesearch.experiment.lock import folder_lock
 from dronesearch.experiment.records import MetricsLog
 from dronesearch.train.metrics import METRIC_KEYS, TeamBoard
 from dronesearch.train.summary import quick_eval
@@ -118,15 +123,15 @@ def train_run(
     and ``TrainingDivergedError`` (a ``UserError``) on NaN/inf. ``on_iteration`` is called
     after every iteration (see the module docstring); whatever it raises stops the run.
     """
-    run_dir = (
-        rundir.prepare_run_dir(run_dir) if run_dir is not None else rundir.new_run_dir(cfg, out)
-    )
-    rundir.write_config(run_dir, cfg)
-    rundir.append_command(run_dir, command)
-    rundir.write_meta(run_dir, cfg)
-    if progress:
-        tqdm.write(f"run folder: {run_dir}", file=sys.stderr)
-    _Trainer(cfg, run_dir, progress, coordinator, on_iteration).run(None)
+    run_dir = run_dir if run_dir is not None else rundir.new_run_dir(cfg, out)
+    with folder_lock(run_dir, "run folder"):
+        rundir.prepare_run_dir(run_dir)
+        rundir.write_config(run_dir, cfg)
+        rundir.append_command(run_dir, command)
+        rundir.write_meta(run_dir, cfg)
+        if progress:
+            tqdm.write(f"run folder: {run_dir}", file=sys.stderr)
+        _Trainer(cfg, run_dir, progress, coordinator, on_iteration).run(None)
     return run_dir
 
 
@@ -141,18 +146,21 @@ def resume_run(
 
     ``on_iteration`` as for ``train_run``.
     """
-    cfg, path, state = rundir.check_resumable(run_dir)
-    rundir.append_command(run_dir, command if command is not None else ["(resume from Python)"])
-    rundir.note_resume(run_dir)
-    if progress:
-        tqdm.write(f"resuming {run_dir} from {path.name}", file=sys.stderr)
-    _Trainer(cfg, run_dir, progress, coordinator, on_iteration).run(state)
+    if not rundir.is_run_dir(run_dir):
+        rundir.check_resumable(run_dir)  # the clear "not a run folder" error, before locking
+    with folder_lock(run_dir, "run folder"):
+        cfg, path, state = rundir.check_resumable(run_dir)
+        rundir.append_command(run_dir, command if command is not None else ["(resume from Python)"])
+        rundir.note_resume(run_dir)
+        if progress:
+            tqdm.write(f"resuming {run_dir} from {path.name}", file=sys.stderr)
+        _Trainer(cfg, run_dir, progress, coordinator, on_iteration).run(state)
     return run_dir
 
 
 @contextmanager
 def _sigint_flag() -> Iterator[list[bool]]:
-    """Turn the first Ctrl-C into a flag (checked between iterations); a second one raises."""
+    """Turn the first stop signal into a flag (checked between iterations); a second raises."""
     flag = [False]
 
     def handler(signum: int, frame: FrameType | None) -> None:
@@ -161,14 +169,15 @@ def _sigint_flag() -> Iterator[list[bool]]:
         flag[0] = True
 
     try:
-        previous = signal.signal(signal.SIGINT, handler)
-    except ValueError:  # not the main thread: no Ctrl-C can reach us here anyway
+        previous = {s: signal.signal(s, handler) for s in STOP_SIGNALS}
+    except ValueError:  # not the main thread: no signal can reach us here anyway
         yield flag
         return
     try:
         yield flag
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for s, old in previous.items():
+            signal.signal(s, old)
 
 
 class _Trainer:
@@ -192,6 +201,7 @@ class _Trainer:
 
     def run(self, state: dict[str, Any] | None) -> None:
         torch.set_num_threads(self.tc.torch_threads)
+        ckpt.remove_temporaries(self.run_dir / rundir.CHECKPOINTS)  # a killed writer's
         tb = self.run_dir / rundir.TB
         teammates = make_teammates(
             self.tc.teammates, self.cfg.world, self.cfg.baselines, self.cfg.seed

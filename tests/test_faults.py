@@ -1,0 +1,189 @@
+"""Faults at run time: two writers, signals, divergence, damaged files, file-system errors.
+
+Each test checks the exit status, a message that names the problem, no traceback, and what
+the run folder holds afterwards.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import pytest
+
+from dronesearch.cli.main import main
+from dronesearch.experiment import checkpoint as ckpt
+from dronesearch.experiment import rundir
+from dronesearch.experiment.lock import FolderLockedError, folder_lock
+
+ROOT = Path(__file__).resolve().parents[1]
+SMOKE = str(ROOT / "configs" / "smoke.yaml")
+QUICK = ["--set", "train.final_eval_episodes=2", "--set", "train.tensorboard=false"]
+
+
+def _cli(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str]:
+    try:
+        status = main(args)
+    except SystemExit as exc:
+        status = int(exc.code or 0)
+    return status, capsys.readouterr().err
+
+
+def _snapshot(folder: Path) -> dict[str, bytes]:
+    """Every file's bytes, but the lock file's (it records the latest holder)."""
+    return {
+        str(p.relative_to(folder)): p.read_bytes()
+        for p in folder.rglob("*")
+        if p.is_file() and p.name != ".lock"
+    }
+
+
+@pytest.fixture
+def stopped_run(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Path:
+    """A smoke run that stopped after its checkpoints (its summary removed, as after a kill)."""
+    run = tmp_path / "run"
+    status, err = _cli(["train", SMOKE, "--out", str(tmp_path), "--no-progress", *QUICK], capsys)
+    assert status == 0, err
+    (produced,) = [p for p in tmp_path.iterdir() if rundir.is_run_dir(p)]
+    produced.rename(run)
+    (run / rundir.SUMMARY).unlink()
+    return run
+
+
+# ------------------------------------------------------------------ one writer per folder
+def test_a_second_writer_is_refused_and_named():
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d, folder_lock(Path(d), "run folder"):  # noqa: SIM117
+        with pytest.raises(FolderLockedError, match=r"in use by process \d+ on .* since"):
+            with folder_lock(Path(d), "run folder"):
+                pass
+
+
+def test_resume_while_another_process_holds_the_run(stopped_run, capsys):
+    holder = subprocess.Popen(
+        [sys.executable, "-c",
+         "import sys, time; from pathlib import Path;"
+         "from dronesearch.experiment.lock import folder_lock\n"
+         f"with folder_lock(Path({str(stopped_run)!r})):\n"
+         "    print('locked', flush=True); time.sleep(60)"],
+        stdout=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        assert holder.stdout is not None and holder.stdout.readline().strip() == "locked"
+        before = _snapshot(stopped_run)
+        status, err = _cli(["train", "--resume", str(stopped_run), "--no-progress"], capsys)
+        assert status == 2 and f"in use by process {holder.pid}" in err
+        assert "Traceback" not in err and _snapshot(stopped_run) == before
+    finally:
+        holder.kill()
+        holder.wait()
+    # The holder died with the lock held (kill -9): the lock is simply taken over.
+    status, err = _cli(["train", "--resume", str(stopped_run), "--no-progress"], capsys)
+    assert status == 0, err
+
+
+# ----------------------------------------------------------------------- divergence
+def test_a_diverged_policy_stops_with_a_summary_and_no_bad_checkpoint(tmp_path, capsys):
+    args = ["train", SMOKE, "--out", str(tmp_path), "--no-progress", *QUICK,
+            "--set", "learner.learning_rate=1e30"]  # fmt: skip
+    status, err = _cli(args, capsys)
+    assert status == 2 and "diverged" in err and "Traceback" not in err
+    (run,) = [p for p in tmp_path.iterdir() if rundir.is_run_dir(p)]
+    assert rundir.run_status(run) == "diverged"
+    assert not rundir.has_checkpoint(run)  # the first update diverged: nothing to keep
+
+
+# --------------------------------------------------------------------- damaged files
+def test_a_garbage_newest_checkpoint_falls_back_with_a_warning(stopped_run, capsys):
+    newest = ckpt.list_checkpoints(stopped_run / rundir.CHECKPOINTS)[-1]
+    newest.write_bytes(b"\x80\x05this is not a pickle")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        path, _ = ckpt.load_latest(stopped_run / rundir.CHECKPOINTS)
+    assert path != newest and any("unreadable" in str(w.message) for w in caught)
+
+
+@pytest.mark.parametrize("damage", ["delete", "truncate"])
+def test_damaged_metrics_refuse_resume_and_change_nothing(stopped_run, capsys, damage):
+    metrics = stopped_run / rundir.METRICS
+    if damage == "delete":
+        metrics.unlink()
+    else:
+        metrics.write_text("".join(metrics.read_text().splitlines(keepends=True)[:1]))
+    before = _snapshot(stopped_run)
+    status, err = _cli(["train", "--resume", str(stopped_run), "--no-progress"], capsys)
+    assert status == 2 and "metrics.jsonl has" in err and "Restore" in err
+    assert "Traceback" not in err and _snapshot(stopped_run) == before
+
+
+def test_every_checkpoint_unreadable_is_said_so(stopped_run, capsys):
+    for path in ckpt.list_checkpoints(stopped_run / rundir.CHECKPOINTS):
+        path.write_bytes(b"garbage")
+    status, err = _cli(["train", "--resume", str(stopped_run), "--no-progress"], capsys)
+    assert status == 2 and "every checkpoint is unreadable" in err
+    assert "before its first checkpoint" not in err
+
+
+def test_a_killed_writers_temporary_checkpoint_is_cleaned(stopped_run, capsys):
+    stale = stopped_run / rundir.CHECKPOINTS / ".tmp-ckpt_abc.pkl"
+    stale.write_bytes(b"half")
+    (stopped_run / rundir.META).write_text("{not json")
+    status, err = _cli(["train", "--resume", str(stopped_run), "--no-progress"], capsys)
+    assert status == 0, err
+    assert not stale.exists()
+    assert (stopped_run / "meta.json.damaged").read_text() == "{not json"
+    assert json.loads((stopped_run / rundir.META).read_text())["resumed_utc"]
+
+
+def test_out_is_a_file(tmp_path, capsys):
+    target = tmp_path / "a_file"
+    target.write_text("x")
+    status, err = _cli(["train", SMOKE, "--out", str(target), "--no-progress"], capsys)
+    assert status == 2 and "is a file" in err and target.read_text() == "x"
+
+
+# ------------------------------------------------------------------------- signals
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGHUP])
+def test_train_checkpoints_and_exits_130_on_sigterm_and_sighup(tmp_path, sig):
+    cmd = [sys.executable, "-m", "dronesearch", "train", SMOKE, "--out", str(tmp_path),
+           "--no-progress", "--set", "train.total_steps=200000", *QUICK]  # fmt: skip
+    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and not any(tmp_path.glob("*/checkpoints/ckpt_*.pkl")):
+        time.sleep(0.2)
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "--resume" in err and "Traceback" not in err
+
+
+def test_a_stopped_sweep_leaves_no_process_and_records_interrupted(tmp_path):
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(
+        f"name: stop\nbase: {SMOKE}\noverrides:\n  train.total_steps: 400000\n"
+        "  train.final_eval_episodes: 0\n  train.tensorboard: false\n"
+        "seeds: [0, 1, 2]\neval:\n  enabled: false\n"
+    )
+    cmd = [sys.executable, "-m", "dronesearch", "sweep", str(sweep), "--workers", "1",
+           "--out", str(tmp_path / "out")]  # fmt: skip
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    trials = tmp_path / "out" / "stop" / "trials"
+    deadline = time.time() + 120
+    while time.time() < deadline and not any(trials.glob("*/run/checkpoints/ckpt_*.pkl")):
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    results = [json.loads(p.read_text()) for p in trials.glob("*/result.json")]
+    assert results and all(r["status"] == "interrupted" for r in results)
+    assert len([r for r in results if r.get("wall_time_s") is not None]) <= 1
+    leftover = subprocess.run(["pgrep", "-f", str(sweep)], capture_output=True, text=True)
+    assert leftover.stdout.strip() == "", "a process of the sweep survived it"
+    assert os.path.exists(trials)
