@@ -36,6 +36,7 @@ from optuna.trial import TrialState
 from tqdm import tqdm
 
 from dronesearch.experiment.errors import TrainingInterruptedError, UserError
+from dronesearch.experiment.lock import folder_lock
 from dronesearch.sweeps.backends import BACKENDS, make_backend
 from dronesearch.sweeps.study_spec import Study
 from dronesearch.sweeps.tune_report import best_trial, counts, write_report
@@ -93,47 +94,50 @@ def run_study(
     if target < 1:
         raise UserError(f"--trials must be at least 1, got {target}")
     study_dir = Path(out) / study.spec.name
-    study_dir.mkdir(parents=True, exist_ok=True)
-    opt = open_study(study, study_dir)
-    check_fingerprint(opt, study, study_dir)
-    (study_dir / STUDY_FILE).write_text(study.text)
-    requeued = recover_stale(opt)
-    before = counts(opt)
-    done = before["COMPLETE"] + before["PRUNED"]
-    n = min(workers, max(0, target - done))
-    todo = f"{target - done} to run on {n} worker(s)" if n else "nothing to run"
-    again = f", {requeued} interrupted ones queued again" if requeued else ""
-    log(f"study {study.spec.name}: {target} trials, {done} done{again}; {todo} -> {study_dir}")
-    total = len(opt.get_trials(deepcopy=False))
-    tasks = [
-        WorkerTask(study, study_dir, target, before["FAIL"] + target, i, total + i)
-        for i in range(n)
-    ]
-    bar = tqdm(total=target, initial=min(done, target), unit="trial", disable=not progress,
-               desc=study.spec.name, dynamic_ncols=True)  # fmt: skip
-    refresh = _refresher(opt, bar, target)
-    try:
-        if n == 1 and backend != "ray":
-            run_worker(tasks[0], after_trial=refresh)
-        elif n > 0:
-            _run_pool(tasks, backend, address, refresh, log)
-    finally:
-        refresh()
-        bar.close()
-        summary = write_report(opt, study_dir)
-    after = counts(opt)
-    best = best_trial(opt)
-    if after["FAIL"] - before["FAIL"] >= target:
-        log(f"study {study.spec.name}: stopped after {target} failed trials (see trials.csv)")
-    ended = ("COMPLETE", "PRUNED", "FAIL")
-    ran = sum(after[k] for k in ended) - sum(before[k] for k in ended)
-    value = f"{best.value:.1f} (trial {best.number}): {study_dir / 'best.yaml'}" if best else "none"
-    log(f"study {study.spec.name}: {ran} trials run, best {value}")
-    return TuneOutcome(
-        study_dir=study_dir, ran=ran, counts=after,
-        best_value=best.value if best is not None else None,
-        best_params=(summary.get("best") or {}).get("params"),
-    )  # fmt: skip
+    with folder_lock(study_dir, "study folder"):  # one driver per study
+        study_dir.mkdir(parents=True, exist_ok=True)
+        opt = open_study(study, study_dir)
+        check_fingerprint(opt, study, study_dir)
+        (study_dir / STUDY_FILE).write_text(study.text)
+        requeued = recover_stale(opt)
+        before = counts(opt)
+        done = before["COMPLETE"] + before["PRUNED"]
+        n = min(workers, max(0, target - done))
+        todo = f"{target - done} to run on {n} worker(s)" if n else "nothing to run"
+        again = f", {requeued} interrupted ones queued again" if requeued else ""
+        log(f"study {study.spec.name}: {target} trials, {done} done{again}; {todo} -> {study_dir}")
+        total = len(opt.get_trials(deepcopy=False))
+        tasks = [
+            WorkerTask(study, study_dir, target, before["FAIL"] + target, i, total + i)
+            for i in range(n)
+        ]
+        bar = tqdm(total=target, initial=min(done, target), unit="trial", disable=not progress,
+                   desc=study.spec.name, dynamic_ncols=True)  # fmt: skip
+        refresh = _refresher(opt, bar, target)
+        try:
+            if n == 1 and backend != "ray":
+                run_worker(tasks[0], after_trial=refresh)
+            elif n > 0:
+                _run_pool(tasks, backend, address, refresh, log)
+        finally:
+            refresh()
+            bar.close()
+            summary = write_report(opt, study_dir)
+        after = counts(opt)
+        best = best_trial(opt)
+        if after["FAIL"] - before["FAIL"] >= target:
+            log(f"study {study.spec.name}: stopped after {target} failed trials (see trials.csv)")
+        ended = ("COMPLETE", "PRUNED", "FAIL")
+        ran = sum(after[k] for k in ended) - sum(before[k] for k in ended)
+        value = (
+            f"{best.value:.1f} (trial {best.number}): {study_dir / 'best.yaml'}" if best else "none"
+        )
+        log(f"study {study.spec.name}: {ran} trials run, best {value}")
+        return TuneOutcome(
+            study_dir=study_dir, ran=ran, counts=after,
+            best_value=best.value if best is not None else None,
+            best_params=(summary.get("best") or {}).get("params"),
+        )  # fmt: skip
 
 
 def run_worker(task: WorkerTask, after_trial: Callable[[], None] | None = None) -> dict[str, Any]:
@@ -230,7 +234,7 @@ def _locked(study_dir: Path) -> Iterator[None]:
     except ImportError:  # not POSIX: the trial count may overshoot by a worker or two
         yield
         return
-    with (study_dir / ".lock").open("a") as handle:
+    with (study_dir / ".workers.lock").open("a") as handle:
         fcntl.flock(handle, fcntl.LOCK_EX)
         try:
             yield

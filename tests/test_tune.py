@@ -274,3 +274,16 @@ def test_the_command_is_registered_and_refuses_bad_flags(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "--workers must be at least 1" in err and "--address is for --backend ray" in err
     assert "Traceback" not in err
+
+
+def test_a_second_driver_of_one_study_is_refused(tmp_path, capsys):
+    from dronesearch.cli.main import main
+    from dronesearch.experiment.lock import folder_lock
+
+    path = write_study(tmp_path)
+    out = tmp_path / "out"
+    with folder_lock(out / "tiny", "study folder"):
+        status = main(["tune", str(path), "--out", str(out), "--no-progress"])
+    err = capsys.readouterr().err
+    assert status == 2 and "study folder is in use by process" in err
+    assert not (out / "tiny" / "study.db").exists()
