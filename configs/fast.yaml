@@ -5,9 +5,12 @@
 # - training rewards x 0.01 (reported team returns stay in the paper's units): with raw
 #   rewards (+900 per target, -500 per crash) the critic cannot fit returns in the thousands
 #   and the drones collapse into turning in place (see docs/LOCKSTEP.md);
-# - SB3's learning rate 7e-4 and entropy weight 0.01 (the paper: 1e-4, 0.001);
+# - the learner settings of the issue-9 study (configs/studies/fast_a2c.yaml, trial 2 of 22,
+#   docs/REPRODUCTION.md): learning rate 2.88e-3 decaying linearly to 0 over the budget,
+#   entropy weight 0.0128, GAE lambda 0.98, normalised advantages (the paper: lr 1e-4,
+#   entropy 0.001, no GAE);
 # - the `time` feature (battery left): each drone learns a time-keyed sweep;
-# - a budget of 12.5 M world-steps: about 10 minutes on 2 CPU cores.
+# - a budget of 6 M world-steps: under 5 minutes of training on this 2-core machine.
 name: fast
 seed: 0
 world:
@@ -22,13 +25,16 @@ world:
 learner:
   algo: A2C
   sharing: independent
-  learning_rate: 7.0e-4
+  learning_rate: 2.88e-3
+  learning_rate_schedule: linear
+  learning_rate_final_fraction: 0.0
   n_steps: 32
   gamma: 0.99
-  gae_lambda: 1.0
-  ent_coef: 0.01
+  gae_lambda: 0.98
+  ent_coef: 0.0128
   vf_coef: 1.0
   max_grad_norm: 0.5
+  normalize_advantage: true
   optimizer: null           # null: RMSprop (use_rms_prop's default); adam | sgd
   reward_scale: 0.01
   normalize_reward: false
@@ -39,7 +45,7 @@ train:
   n_worlds: 64
   total_episodes: null
   # A step budget, not a wall-clock one, so that a config and seed give the same run on any
-  # machine. 12.5 M world-steps took 597 s on the 2-core dev machine (20.9 k world-steps/s).
-  total_steps: 12500000
+  # machine (the learning rate schedule also runs over it).
+  total_steps: 6000000
   torch_threads: 1
   final_eval_episodes: 300
