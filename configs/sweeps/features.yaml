@@ -7,7 +7,9 @@
 #   dronesearch sweep configs/sweeps/features.yaml
 name: features
 description: "Observation: paper features vs + time vs + time + coverage memory"
-base: ../fast.yaml
+# The figures in docs/REPRODUCTION.md were measured with fast.yaml as it was before the
+# issue-9 study, kept as ablations/fast_untuned.yaml; a rerun with today's fast.yaml is pending.
+base: ../ablations/fast_untuned.yaml
 grid:
   world.observation.features: [[paper], [paper, time], [paper, time, coverage]]
 overrides:

@@ -8,7 +8,9 @@
 #   dronesearch sweep configs/sweeps/fig5_training.yaml
 name: fig5_training
 description: "Fig. 5 (training curve, 5 seeds) and Fig. 6 (evaluation vs baselines), 3 drones, 3 targets"
-base: ../fast.yaml
+# The figures in docs/REPRODUCTION.md were measured with fast.yaml as it was before the
+# issue-9 study, kept as ablations/fast_untuned.yaml; a rerun with today's fast.yaml is pending.
+base: ../ablations/fast_untuned.yaml
 overrides:
   world.n_drones: 3
   world.n_targets: 3

@@ -7,7 +7,9 @@
 #   dronesearch sweep configs/sweeps/fig7_team_size.yaml
 name: fig7_team_size
 description: "Fig. 7: team size 2..6 drones, 3 targets, 500 evaluation episodes"
-base: ../fast.yaml
+# The figures in docs/REPRODUCTION.md were measured with fast.yaml as it was before the
+# issue-9 study, kept as ablations/fast_untuned.yaml; a rerun with today's fast.yaml is pending.
+base: ../ablations/fast_untuned.yaml
 grid:
   world.n_drones: [2, 3, 4, 5, 6]
 overrides:

@@ -7,7 +7,9 @@
 #   dronesearch sweep configs/sweeps/fig8_targets.yaml
 name: fig8_targets
 description: "Fig. 8: 3 drones, 2..6 targets, 500 evaluation episodes"
-base: ../fast.yaml
+# The figures in docs/REPRODUCTION.md were measured with fast.yaml as it was before the
+# issue-9 study, kept as ablations/fast_untuned.yaml; a rerun with today's fast.yaml is pending.
+base: ../ablations/fast_untuned.yaml
 grid:
   world.n_targets: [2, 3, 4, 5, 6]
 overrides:

@@ -8,7 +8,7 @@
 name: paper_vs_fast
 description: "Table I settings (paper.yaml) vs batched settings (fast.yaml), 3 drones, 3 targets"
 grid:
-  base: [../paper.yaml, ../fast.yaml]
+  base: [../paper.yaml, ../ablations/fast_untuned.yaml]  # as measured in docs/REPRODUCTION.md
 overrides:
   world.n_drones: 3
   world.n_targets: 3

@@ -5,7 +5,9 @@
 #   dronesearch sweep configs/sweeps/sharing.yaml
 name: sharing
 description: "Independent models per drone (DA2C) vs one shared model"
-base: ../fast.yaml
+# The figures in docs/REPRODUCTION.md were measured with fast.yaml as it was before the
+# issue-9 study, kept as ablations/fast_untuned.yaml; a rerun with today's fast.yaml is pending.
+base: ../ablations/fast_untuned.yaml
 grid:
   learner.sharing: [independent, shared]
 overrides:
