@@ -12,7 +12,7 @@ $(BIN)/dronesearch: setup.cfg pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
 	$(BIN)/pip install --quiet "$(TORCH)"
-	$(BIN)/pip install --quiet -e ".[dev,ray,video]"
+	$(BIN)/pip install --quiet -e ".[dev,ray,video,interop]"
 	@touch $@
 
 setup: $(BIN)/dronesearch

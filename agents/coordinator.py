@@ -72,7 +72,8 @@ from dronesearch.agents.masked import MaskedRolloutBuffer, NonFiniteError
 from dronesearch.agents.team import DronePolicy, LearnedTeam, MixedTeam, TeamPolicy
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import BatchedSearchWorld
-from dronesearch.envs.vec_env import DroneVecEnv, LockstepWorld, TeamVecEnv
+from dronesearch.envs.team_vec_env import TeamVecEnv
+from dronesearch.envs.vec_env import DroneVecEnv, LockstepWorld
 
 __all__ = ["Coordinator", "IterationResult", "NonFiniteError", "ReturnNormalizer"]
 
@@ -94,7 +95,10 @@ def check_policy_is_finite(model: OnPolicyAlgorithm) -> None:
     with th.no_grad():
         for name, param in model.policy.named_parameters():
             if not bool(th.isfinite(param).all()) or float(param.abs().max()) > MAX_PARAMETER:
-                raise NonFiniteError(f"parameter {name} diverged (max |w| = {param.abs().max()})")
+                top = float(param.abs().max())
+                raise NonFiniteError(
+                    f"parameter {name} is non-finite or diverged (max |w| {top:.3g})"
+                )
         obs = obs_as_tensor(model._last_obs, model.device)  # type: ignore[arg-type]
         dist = model.policy.get_distribution(obs).distribution
         probs = getattr(dist, "probs", None)
@@ -178,7 +182,7 @@ class Coordinator:
         world_seq, model_seq = np.random.SeedSequence(seed).spawn(2)
         self.world_seed = int(world_seq.generate_state(1)[0])
         sim = BatchedSearchWorld(world, n_worlds, seed=self.world_seed)
-        self.joint = LockstepWorld(sim, self.learner_drones, teammates)
+        self.joint = LockstepWorld(sim, self.learner_drones, teammates, masked=True)
         if learner.sharing == "shared":
             envs: list[DroneVecEnv | TeamVecEnv] = [TeamVecEnv(self.joint.views)]
             names, groups = ["shared"], [list(self.learner_drones)]

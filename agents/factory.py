@@ -19,6 +19,8 @@ from stable_baselines3.common.vec_env import VecEnv
 
 from dronesearch.agents.config import LearnerConfig
 from dronesearch.agents.masked import MASKED_ALGOS, PLAIN_ALGOS
+from dronesearch.envs.team_vec_env import TeamVecEnv
+from dronesearch.envs.vec_env import DroneVecEnv
 
 ACTIVATIONS: dict[str, type[th.nn.Module]] = {"relu": th.nn.ReLU, "tanh": th.nn.Tanh}
 
@@ -51,6 +53,8 @@ def make_model(
 
     ``seed`` seeds SB3's global python/numpy/torch generators before the networks are built
     (SB3 does that in its constructor), so distinct seeds give distinct initial parameters.
+    SB3 also hands ``seed`` to the env (``VecEnv.seed``); a lockstep drone view forgets it
+    (``discard_seed``): its world is shared by every drone's model and keeps its own seed.
     ``masked=False`` builds the stock class (for comparisons in tests), which knows no
     ``loss_reduction`` but SB3's mean.
     """
@@ -60,7 +64,7 @@ def make_model(
         if not masked:
             raise ValueError(f"stock SB3 {learner.algo} has no loss_reduction but 'mean'")
         extra["loss_reduction"] = learner.loss_reduction
-    return cls(
+    model = cls(
         "MlpPolicy",
         env,
         policy_kwargs=policy_kwargs(learner),
@@ -70,6 +74,9 @@ def make_model(
         **learner.sb3_kwargs(),
         **extra,
     )
+    if isinstance(env, DroneVecEnv | TeamVecEnv):
+        env.discard_seed()
+    return model
 
 
 def load_model(path: str | Path | IO[bytes], algo: str = "A2C") -> OnPolicyAlgorithm:

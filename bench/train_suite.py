@@ -36,7 +36,8 @@ from dronesearch.agents.factory import policy_kwargs
 from dronesearch.bench.harness import DEFAULT_WORLDS, BenchOptions
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import BatchedSearchWorld
-from dronesearch.envs.vec_env import LockstepWorld, TeamVecEnv
+from dronesearch.envs.team_vec_env import TeamVecEnv
+from dronesearch.envs.vec_env import LockstepWorld
 
 TRAIN_WORLDS = (1, 16, 64)
 """Parallel worlds measured unless ``--worlds`` says otherwise."""

@@ -36,7 +36,8 @@ import numpy as np
 from dronesearch.envs.camera import CoverageStencil, Sector
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.observation import ObservationBuilder, observation_bounds
-from dronesearch.envs.results import EPISODE_KEYS, StepResult
+from dronesearch.envs.results import EPISODE_KEYS, StepResult, episode_stats
+from dronesearch.envs.state import StateBuilder, state_bounds
 
 __all__ = [
     "ACTION_NAMES",
@@ -46,6 +47,7 @@ __all__ = [
     "N_ACTIONS",
     "BatchedSearchWorld",
     "StepResult",
+    "state_bounds",
 ]
 
 ACTION_NAMES = ("north", "east", "south", "west", "yaw_left", "yaw_right")
@@ -126,6 +128,7 @@ class BatchedSearchWorld:
         self._camera = Sector(cfg)
         self._ones_n = np.ones(cfg.n_drones)
         self._observe = ObservationBuilder(cfg)
+        self._state = StateBuilder(cfg)
         self._seed(seed)
         self._allocate()
         self.reset(seed=seed)
@@ -170,6 +173,23 @@ class BatchedSearchWorld:
             self._seed(seed)
         self._reset_worlds(np.arange(self.n_worlds))
         return self._observe(self)
+
+    def reset_worlds(self, idx: np.ndarray) -> np.ndarray:
+        """Start a new episode in the worlds ``idx`` only; returns their observations (M, N, D).
+
+        The other worlds go on untouched; the random streams are not reseeded.
+        """
+        idx = np.asarray(idx, dtype=np.intp).reshape(-1)
+        self._reset_worlds(idx)
+        return self._observe(self, idx)
+
+    def state(self, oracle: bool = False) -> np.ndarray:
+        """Global state of every world, (B, D_state) float32, for centralized critics.
+
+        Every drone's kinematics and operative flag, the found flags, the time left;
+        ``oracle`` appends the target positions. Layout and bounds: ``envs.state``.
+        """
+        return self._state(self, oracle)
 
     def _reset_worlds(self, idx: np.ndarray) -> None:
         """Start a new episode in the worlds ``idx`` (an index array)."""
@@ -386,24 +406,4 @@ class BatchedSearchWorld:
 
     def episode_stats(self, idx: np.ndarray) -> dict[str, np.ndarray]:
         """Statistics of the episodes of worlds ``idx`` so far (``StepResult.episodes``)."""
-        found = self.found[idx]
-        err = np.linalg.norm(self.estimates[idx] - self.targets[idx], axis=-1).astype(np.float64)
-        n_found = found.sum(axis=1)
-        with np.errstate(invalid="ignore"):
-            loc_err = np.where(n_found > 0, np.nansum(err, axis=1) / np.maximum(n_found, 1), np.nan)
-        covered = (
-            self.coverage[idx].any(axis=1).mean(axis=1)
-            if self.coverage is not None
-            else np.full(idx.size, np.nan)
-        )
-        return {
-            "world": idx,
-            "team_return": self.team_return[idx].copy(),
-            "targets_found": n_found,
-            "success": found.all(axis=1),
-            "steps": self.t[idx].copy(),
-            "crashes": self.crashes[idx].copy(),
-            "area_covered": covered,
-            "localisation_error_m": loc_err,
-            "drone_returns": self.drone_returns[idx].copy(),
-        }
+        return episode_stats(self, idx)

@@ -29,12 +29,15 @@ from dronesearch.envs.faces import (
     RENDER_FPS,
     RENDER_MODES,
     check_action,
+    check_render_call,
     check_render_mode,
     fill_shared_docs,
     resolve_world_config,
+    step_limit,
     team_stats,
 )
 from dronesearch.envs.render.viewer import EnvRenderer
+from dronesearch.envs.state import state_bounds
 
 
 @fill_shared_docs
@@ -58,6 +61,13 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
 
     {observation_table}
 
+    ## State
+    ``state()`` is the global state for centralized critics, a float32 vector in the `Box`
+    ``state_space`` (28 values for 3 drones and 3 targets): each drone's position, motion
+    cos/sin, speed, yaw cos/sin and operative flag (8 values, drone-major), the found flag of
+    each target and the time left, normalized as the observation; ``oracle_state=True``
+    appends the target positions (2 per target). ``envs.state`` lists every index.
+
     ## Rewards
     Each drone gets the shared reward, +900 for each target the team newly detects, plus its
     individual reward: -0.1 per step while operative and -500 on the step it crashes. A
@@ -69,26 +79,45 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
 
     ## Episode End
     For one drone:
-    1. Termination: it leaves the area (crash). It leaves ``agents`` for good.
+    1. Termination: it leaves the area (crash), ``infos[agent]["crashed"]`` True. It leaves
+       ``agents`` for good.
     2. Termination: the team has found every target.
     3. Termination: every drone has crashed.
-    4. Truncation: the episode reaches ``max_steps`` (900) steps.
+    4. Truncation: the episode reaches ``max_steps`` (900) steps. On that step every drone
+       still in ``agents`` is truncated, also one that terminates on it (a crash or the last
+       target): it is then terminated and truncated, so that "all agents done" holds for
+       every client (RLlib's ``__all__``, TorchRL's ``done_on_any=False``).
 
-    When the episode ends, every drone still flying gets ``infos[agent]["team"]``: the team's
-    ``team_return``, ``targets_found``, ``success``, ``steps``, ``crashes``,
+    With ``black_death=True`` a crashed drone stays in ``agents`` until the episode ends, as
+    SuperSuit's vector envs need a constant agent set: from its crash step on it observes
+    zeros (a point no flying drone reaches: its motion and yaw cos/sin are 0), gets reward 0,
+    its actions are ignored (and may be left out) and it reports neither terminated nor
+    truncated; when the episode ends every drone gets the end flags, the crashed ones
+    ``terminated`` (SuperSuit's ``black_death`` convention: a done mid-episode would be an
+    episode of its own to a single-agent learner).
+
+    When the episode ends, every drone in ``agents`` gets ``infos[agent]["team"]``: the
+    team's ``team_return``, ``targets_found``, ``success``, ``steps``, ``crashes``,
     ``area_covered`` (NaN unless coverage is tracked) and ``localisation_error_m``, and
     ``infos[agent]["drone_return"]``. ``agents`` is then empty until ``reset``.
 
     ## Arguments
     ```python
     from dronesearch.envs.drone_search_v0 import parallel_env
-    env = parallel_env(config=None, render_mode=None, show_coverage=False, **overrides)
+    env = parallel_env(config=None, render_mode=None, show_coverage=False,
+                       black_death=False, oracle_state=False, max_cycles=None, **overrides)
     ```
     * ``config``: an ``envs.config.WorldConfig`` or a dict of its fields (default: paper).
     * ``render_mode``: ``"rgb_array"`` (``render()`` returns a frame) or ``"human"``.
     * ``show_coverage``: track and shade the team's swept cells in rendered frames.
     * ``scale_px_per_m``: drawing scale of rendered frames (None: 480 px on the long side).
+    * ``black_death``: keep crashed drones in ``agents`` until the episode ends (SuperSuit).
+    * ``oracle_state``: put the target positions into ``state()``.
+    * ``max_cycles``: PettingZoo's name for the step limit ``max_steps``.
     * ``**overrides``: world fields, e.g. ``n_drones=2, camera={"fov_deg": 90}``.
+
+    ``render()`` also takes a legacy ``mode`` argument (RLlib passes one): None or the
+    env's own ``render_mode``.
 
     ## Version History
     * v0: initial version (paper's world, ``paper``/``time``/``coverage`` features).
@@ -107,12 +136,18 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
         render_mode: str | None = None,
         show_coverage: bool = False,
         scale_px_per_m: float | None = None,
+        *,
+        black_death: bool = False,
+        oracle_state: bool = False,
+        max_cycles: int | None = None,
         **overrides: Any,
     ) -> None:
         check_render_mode(render_mode)
-        self.cfg = resolve_world_config(config, overrides)
+        self.cfg = resolve_world_config(config, step_limit(overrides, "max_cycles", max_cycles))
         self.render_mode = render_mode
         self.show_coverage = show_coverage
+        self.black_death = black_death
+        self.oracle_state = oracle_state
         self.world = BatchedSearchWorld(
             self.cfg, n_worlds=1, seed=None, autoreset=False, track_coverage=show_coverage
         )
@@ -124,6 +159,8 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
             a: spaces.Box(low, high, dtype=np.float32) for a in self.possible_agents
         }
         self.action_spaces = {a: spaces.Discrete(N_ACTIONS) for a in self.possible_agents}
+        self.state_space = spaces.Box(*state_bounds(self.cfg, oracle_state), dtype=np.float32)
+        self._zero_obs = np.zeros(self.world.obs_dim, dtype=np.float32)
         self._renderer = EnvRenderer(
             render_mode,
             self.metadata["render_fps"],
@@ -139,6 +176,10 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
     def action_space(self, agent: str) -> spaces.Discrete:
         """The (cached) action space of one drone."""
         return self.action_spaces[agent]
+
+    def state(self) -> np.ndarray:
+        """The global state (``state_space``), for centralized critics; see the docstring."""
+        return self.world.state(self.oracle_state)[0]
 
     def reset(
         self, seed: int | None = None, options: dict[str, Any] | None = None
@@ -164,7 +205,8 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
     ]:
         """Advance every flying drone by one step; ``actions`` holds one per agent in ``agents``.
 
-        Actions for drones that have crashed are ignored (as the world does).
+        Actions for drones that have crashed are ignored (as the world does); with
+        ``black_death`` they may be left out.
 
         :raises ValueError: a flying drone has no action, an action names an unknown agent, or
             an action is out of range, not an integer or NaN.
@@ -172,7 +214,8 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
         live = self.agents
         if not live:
             raise ValueError("the episode has ended (no agents left); call reset() first")
-        missing = [a for a in live if a not in actions]
+        flying = self.world.operative[0].copy()
+        missing = [a for a in live if a not in actions and flying[self._index[a]]]
         unknown = [a for a in actions if a not in self._index]
         if missing or unknown:
             raise ValueError(
@@ -181,32 +224,44 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
             )
         joint = np.zeros((1, self.cfg.n_drones), dtype=np.int64)
         for agent in live:
-            joint[0, self._index[agent]] = check_action(agent, actions[agent])
+            if flying[self._index[agent]]:
+                joint[0, self._index[agent]] = check_action(agent, actions[agent])
         res = self.world.step(joint)
 
-        idx = [self._index[a] for a in live]
+        pairs = [(a, self._index[a]) for a in live]
         ended = bool(res.done[0])
-        obs = {a: res.final_obs[0, i].copy() for a, i in zip(live, idx, strict=True)}
-        rewards = {a: float(res.rewards[0, i]) for a, i in zip(live, idx, strict=True)}
-        crashed = {a: bool(res.crashed[0, i]) for a, i in zip(live, idx, strict=True)}
-        terminated = {a: crashed[a] or bool(res.terminated[0]) for a in live}
-        truncated = {a: bool(res.truncated[0]) and not crashed[a] for a in live}
+        time_up = bool(self.world.t[0] >= self.cfg.max_steps)
+        gone = ~self.world.operative[0]  # crashed on this step or before
+        over = gone | bool(res.terminated[0])  # this drone's episode is over
+        obs = {a: res.final_obs[0, i].copy() for a, i in pairs}
+        rewards = {a: float(res.rewards[0, i]) for a, i in pairs}
+        if self.black_death:  # a crashed drone stays, zero and silent, until the end
+            over &= ended
+            obs.update({a: self._zero_obs.copy() for a, i in pairs if gone[i]})
+        terminated = {a: bool(over[i]) for a, i in pairs}
+        truncated = dict.fromkeys(live, time_up)  # every drone in play, also a terminated one
         infos: dict[str, dict[str, Any]] = {a: {} for a in live}
-        for a in live:
-            if crashed[a]:
+        for a, i in pairs:
+            if res.crashed[0, i]:
                 infos[a]["crashed"] = True
         if ended:
             stats = team_stats(res.episodes)
-            for a, i in zip(live, idx, strict=True):
+            for a, i in pairs:
                 infos[a]["team"] = dict(stats)
                 infos[a]["drone_return"] = float(res.episodes["drone_returns"][0, i])
-        self.agents = [a for a in live if not (terminated[a] or truncated[a])]
+            self.agents = []
+        elif not self.black_death:
+            self.agents = [a for a in live if not terminated[a]]
         if self.render_mode == "human":
             self.render()
         return obs, rewards, terminated, truncated, infos
 
-    def render(self) -> np.ndarray | None:
-        """A frame (``rgb_array``), a window update (``human``), or None without a mode."""
+    def render(self, mode: str | None = None) -> np.ndarray | None:
+        """A frame (``rgb_array``), a window update (``human``), or None without a mode.
+
+        ``mode`` is the legacy argument (RLlib passes one): None or ``render_mode`` only.
+        """
+        check_render_call(self.render_mode, mode)
         return self._renderer.render(self.world)
 
     def close(self) -> None:

@@ -48,6 +48,34 @@ def check_render_mode(render_mode: str | None) -> None:
         raise ValueError(f"render_mode must be one of {RENDER_MODES} or None, got {render_mode!r}")
 
 
+def check_render_call(render_mode: str | None, mode: str | None) -> None:
+    """Validate the legacy ``render(mode)`` argument (RLlib's PettingZoo wrapper passes one).
+
+    None or the env's own ``render_mode`` is accepted (and ignored); any other value raises
+    ``ValueError``: the mode is chosen once, when the env is built.
+    """
+    if mode is None or mode == render_mode:
+        return
+    check_render_mode(mode)
+    raise ValueError(
+        f"render(mode={mode!r}) but this env was built with render_mode={render_mode!r}; "
+        "the render mode is fixed at construction: build the env with render_mode=..."
+    )
+
+
+def step_limit(overrides: dict[str, Any], name: str, value: int | None) -> dict[str, Any]:
+    """``overrides`` with ``max_steps`` set from a client's own name for it (``max_cycles``).
+
+    :raises ValueError: both names are given with different values.
+    """
+    if value is None:
+        return overrides
+    given = overrides.get("max_steps")
+    if given is not None and given != value:
+        raise ValueError(f"{name}={value} and max_steps={given} disagree; give one of them")
+    return {**overrides, "max_steps": value}
+
+
 def check_action(agent: str, action: Any) -> int:
     """One drone's action as an int, or ``ValueError`` naming the drone and the value."""
     a = np.asarray(action)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -46,3 +47,31 @@ class StepResult:
     def done(self) -> np.ndarray:
         """(B,) the world's episode ended on this step."""
         return self.terminated | self.truncated
+
+
+def episode_stats(world: Any, idx: np.ndarray) -> dict[str, np.ndarray]:
+    """Statistics of the episodes of ``world``'s worlds ``idx`` so far (a ``BatchedSearchWorld``).
+
+    Keyed by ``EPISODE_KEYS`` plus ``world`` (the indices) and ``drone_returns`` (E, N).
+    """
+    found = world.found[idx]
+    err = np.linalg.norm(world.estimates[idx] - world.targets[idx], axis=-1).astype(np.float64)
+    n_found = found.sum(axis=1)
+    with np.errstate(invalid="ignore"):
+        loc_err = np.where(n_found > 0, np.nansum(err, axis=1) / np.maximum(n_found, 1), np.nan)
+    covered = (
+        world.coverage[idx].any(axis=1).mean(axis=1)
+        if world.coverage is not None
+        else np.full(idx.size, np.nan)
+    )
+    return {
+        "world": idx,
+        "team_return": world.team_return[idx].copy(),
+        "targets_found": n_found,
+        "success": found.all(axis=1),
+        "steps": world.t[idx].copy(),
+        "crashes": world.crashes[idx].copy(),
+        "area_covered": covered,
+        "localisation_error_m": loc_err,
+        "drone_returns": world.drone_returns[idx].copy(),
+    }

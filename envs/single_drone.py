@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import gymnasium as gym
 import numpy as np
@@ -26,10 +26,19 @@ if TYPE_CHECKING:  # envs.vec_env imports SB3 (and torch); this env must not nee
     from dronesearch.envs.vec_env import TeammatePolicy
 
 
+class HasRandom(Protocol):
+    """An env (single or vector) with Gymnasium's seeded ``np_random`` generator."""
+
+    @property
+    def np_random(self) -> np.random.Generator:
+        """The generator ``reset(seed=...)`` seeds."""
+        ...
+
+
 class RandomTeammate:
     """Uniform random actions drawn from an env's ``np_random`` (so seeded resets replay it)."""
 
-    def __init__(self, env: gym.Env[Any, Any]) -> None:
+    def __init__(self, env: HasRandom) -> None:
         self.env = env
 
     def __call__(self, obs: np.ndarray, episode_start: np.ndarray) -> np.ndarray:
@@ -72,7 +81,13 @@ class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
     1. Termination: the controlled drone leaves the area (crash), ``info["crashed"]`` True.
     2. Termination: the team has found every target.
     3. Termination: every drone has crashed.
-    4. Truncation: the episode reaches ``max_steps`` (900) steps.
+    4. Truncation: the episode reaches ``max_steps`` (900) steps; on that step the drone is
+       truncated even if it also terminates (a crash or the last target): terminated and
+       truncated, as Gymnasium's ``TimeLimit`` would say.
+
+    ``gymnasium.make`` adds ``TimeLimit(max_episode_steps=900)`` (the registered spec): it
+    agrees with the env's own limit as long as ``max_steps`` <= 900; with a longer world,
+    pass ``max_episode_steps`` too (or -1 for no ``TimeLimit``).
 
     When the team's episode ends (2-4), ``info["team"]`` holds its ``team_return``,
     ``targets_found``, ``success``, ``steps``, ``crashes``, ``area_covered`` (NaN unless
@@ -92,6 +107,10 @@ class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
     * ``show_coverage``: track and shade the team's swept cells in rendered frames.
     * ``scale_px_per_m``: drawing scale of rendered frames (None: 480 px on the long side).
     * ``**overrides``: world fields, e.g. ``n_drones=2, camera={"fov_deg": 90}``.
+
+    ``state()`` is the global state of the world (``envs.state``), e.g. for a critic.
+    ``gymnasium.make_vec("DroneSearch-v0", num_envs=B)`` builds ``envs.vector``'s batched
+    version of this env.
 
     ## Version History
     * v0: initial version (paper's world, ``paper``/``time``/``coverage`` features).
@@ -175,7 +194,7 @@ class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
         self._start = np.zeros(1, dtype=bool)
         crashed = bool(res.crashed[0, self.drone])
         terminated = crashed or bool(res.terminated[0])
-        truncated = bool(res.truncated[0]) and not crashed
+        truncated = bool(self.world.t[0] >= self.cfg.max_steps)
         info: dict[str, Any] = {}
         if crashed:
             info["crashed"] = True
@@ -190,6 +209,10 @@ class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
             truncated,
             info,
         )
+
+    def state(self) -> np.ndarray:
+        """The global state of the world (``envs.state``): every drone, found flags, time."""
+        return self.world.state()[0]
 
     def render(self) -> np.ndarray | None:
         """A frame (``rgb_array``), a window update (``human``), or None without a mode."""

@@ -6,16 +6,31 @@ an SB3 model can be built, saved and loaded against it as usual. The views share
 ``step_wait`` steps the joint world once (drones without a view are driven by teammate
 policies) and every view then reads its own slice.
 
-A drone's episode ends when it crashes (terminal, ``done`` True, Monitor-style ``episode``
-info) or when its world's episode ends. Between its crash and its world's reset the drone is
-*inactive*: ``view.active`` is False for that world, its rewards are 0 and the step is not
-an episode of its own. A learner must mask those slots (``agents.masked`` does). When the
-world then resets, the view reports a silent ``done`` (no ``episode`` info) so the next
-observation starts a fresh episode.
+A drone that crashes while its teammates fly on has nothing to do until its world resets.
+What a view shows in that time is the ``LockstepWorld``'s ``masked`` choice:
 
-``TeamVecEnv`` concatenates several drone views into one ``VecEnv`` of B x N slots
-(drone-major: slot ``k * B + b`` is the k-th view's drone in world b), so a single model can
-act for and learn from every drone (parameter sharing, a comparison to independent learners).
+* ``masked=False`` (the default; for stock SB3: ``learn()``, ``VecMonitor``,
+  ``evaluate_policy``): the crashed drone's slot is an absorbing state until the world's
+  episode ends, as SuperSuit's ``black_death``: observation all zeros (no flying drone
+  observes that: its motion and yaw cos/sin are never both 0), reward 0, actions ignored,
+  no ``done``; ``info["crashed"]`` on the crash step. The slot's ``done`` comes with its
+  world's, so every ``done`` is one real episode of the drone (its return includes the
+  crash penalty, its length is the world's): no phantom episodes for a stock consumer.
+* ``masked=True`` (``agents.coordinator``, which masks): the crash is the drone's episode
+  end (terminal, ``done`` True, Monitor-style ``episode`` info). Between its crash and its
+  world's reset the drone is *inactive*: ``view.active`` is False for that world, its
+  observation is frozen, its rewards are 0 and the step is not an episode of its own. When
+  the world then resets, the view reports a silent ``done`` (no ``episode`` info) so that
+  the next observation starts a fresh episode. A learner must mask those slots
+  (``agents.masked`` does); a stock consumer would count the silent ``done`` as an episode.
+
+``view.seed(s)`` seeds the shared world at its next full reset (the worlds share one set of
+random streams, so ``s`` seeds all B together; every view's seed reaches the same world).
+``indices`` in ``get_attr``/``set_attr``/``env_method`` select worlds (``envs.vec_slots``):
+``env_method("reset", indices=[0])`` resets world 0 only.
+
+``envs.team_vec_env.TeamVecEnv`` concatenates several drone views into one ``VecEnv`` of
+B x N slots (parameter sharing).
 
 ``LockstepWorld.state_dict()``/``load_state_dict()`` capture the world, its random streams and
 every view's bookkeeping, for an exact resume.
@@ -36,6 +51,7 @@ from gymnasium import spaces
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvStepReturn
 
 from dronesearch.envs.core import N_ACTIONS, BatchedSearchWorld, StepResult
+from dronesearch.envs.vec_slots import call_world_method, get_world_attr, set_world_attr
 
 TeammatePolicy = Callable[[np.ndarray, np.ndarray], np.ndarray]
 """A policy driving one drone in every world: (obs (B, D), episode_start (B,)) -> actions (B,)."""
@@ -53,6 +69,9 @@ class LockstepWorld:
     :param world: the batched world (its ``autoreset`` must be True).
     :param learners: indices of the drones that get a view and submit actions.
     :param teammates: policies for every other drone, keyed by drone index.
+    :param masked: what a crashed drone's view shows until its world resets (module
+        docstring): False, an absorbing state (stock SB3); True, frozen masked slots and a
+        silent ``done`` at the reset (a masking learner, ``agents.coordinator``).
     """
 
     def __init__(
@@ -60,11 +79,14 @@ class LockstepWorld:
         world: BatchedSearchWorld,
         learners: Sequence[int] | None = None,
         teammates: dict[int, TeammatePolicy] | None = None,
+        *,
+        masked: bool = False,
     ) -> None:
         if not world.autoreset:
             raise ValueError("LockstepWorld needs a world with autoreset=True")
         n = world.n_drones
         self.world = world
+        self.masked = masked
         self.learners = list(range(n)) if learners is None else list(learners)
         self.teammates = dict(teammates or {})
         missing = set(range(n)) - set(self.learners) - set(self.teammates)
@@ -79,12 +101,38 @@ class LockstepWorld:
         self._pending: dict[int, np.ndarray] = {}
         self._tick = 0
         self._generation = 0
+        self._seed: int | None = None
         self.views = [DroneVecEnv(self, i) for i in self.learners]
 
     @property
     def tick(self) -> int:
         """Number of joint steps taken so far."""
         return self._tick
+
+    def request_seed(self, seed: int | None) -> None:
+        """Seed the world at its next full reset (None: keep its streams going)."""
+        self._seed = None if seed is None else int(seed)
+
+    @property
+    def pending_seed(self) -> int | None:
+        """The seed the next full reset will use (None: the world's streams go on)."""
+        return self._seed
+
+    def reset_worlds(self, worlds: Sequence[int]) -> np.ndarray:
+        """Start new episodes in ``worlds`` only; returns their observations (M, N, D).
+
+        Every view's episode counters of those worlds restart; teammates see an episode
+        start. The other worlds go on.
+        """
+        idx = np.asarray(worlds, dtype=np.intp).reshape(-1)
+        obs = self.world.reset_worlds(idx)
+        self.obs = self.obs.copy()
+        self.obs[idx] = obs
+        self.episode_start = self.episode_start.copy()
+        self.episode_start[idx] = True
+        for view in self.views:
+            view.restart(idx)
+        return obs
 
     def submit(self, drone: int, actions: np.ndarray) -> None:
         """Store one drone's actions (B,) for the next joint step (checked when stepping)."""
@@ -138,6 +186,7 @@ class LockstepWorld:
                 "generation": self._generation,
                 "views": [v.state_dict() for v in self.views],
                 "teammates": teammates,
+                "seed": self._seed,
             }
         )
 
@@ -161,22 +210,31 @@ class LockstepWorld:
         self._pending = state["pending"]
         self._tick = state["tick"]
         self._generation = state["generation"]
+        self._seed = state.get("seed")
         for view, vs in zip(self.views, state["views"], strict=True):
             view.load_state_dict(vs)
         if state["teammates"] is not None:
             self.teammates = pickle.loads(state["teammates"])
 
     def reset_for(self, generation: int) -> int:
-        """Reset all worlds unless another view already did in this round; returns the round."""
+        """Reset all worlds unless another view already did in this round; returns the round.
+
+        A seed requested since the last reset (``request_seed``) reseeds the world.
+        """
         if generation == self._generation:
-            self.obs = self.world.reset()
+            seed, self._seed = self._seed, None
+            self.obs = self.world.reset(seed=seed)
             self.episode_start[:] = True
             self._generation += 1
         return self._generation
 
 
 class DroneVecEnv(VecEnv):
-    """SB3 ``VecEnv`` for one drone over the B worlds of a ``LockstepWorld``."""
+    """SB3 ``VecEnv`` for one drone over the B worlds of a ``LockstepWorld``.
+
+    What it shows after the drone's crash is the joint world's ``masked`` choice (module
+    docstring). ``seed`` seeds the shared world at the next ``reset``.
+    """
 
     def __init__(self, joint: LockstepWorld, drone: int) -> None:
         self.joint = joint
@@ -188,6 +246,7 @@ class DroneVecEnv(VecEnv):
         self._generation = 0
         self._ep_return = np.zeros(world.n_worlds)
         self._ep_length = np.zeros(world.n_worlds, dtype=np.int64)
+        self._zeros = np.zeros((world.n_worlds, world.obs_dim), dtype=np.float32)
 
     @property
     def active(self) -> np.ndarray:
@@ -210,9 +269,32 @@ class DroneVecEnv(VecEnv):
         self._ep_return = state["ep_return"].copy()
         self._ep_length = state["ep_length"].copy()
 
+    def seed(self, seed: int | None = None) -> Sequence[int | None]:
+        """Seed the shared world at the next ``reset`` (all B worlds, with ``seed``).
+
+        Returns SB3's per-world list ``[seed, seed + 1, ...]``; the world takes the first.
+        """
+        seeds = super().seed(seed)
+        self.joint.request_seed(seeds[0])
+        return seeds
+
+    def discard_seed(self) -> None:
+        """Forget a seed given since the last reset (``agents.factory`` drops SB3's model seed).
+
+        The world then keeps its own random streams at the next reset.
+        """
+        self._reset_seeds()
+        self.joint.request_seed(None)
+
+    def restart(self, worlds: np.ndarray) -> None:
+        """Restart this view's episode counters in ``worlds`` (they were reset)."""
+        self._ep_return[worlds] = 0.0
+        self._ep_length[worlds] = 0
+
     def reset(self) -> np.ndarray:
         """Observations (B, D) of a fresh episode in every world."""
         self._generation = self.joint.reset_for(self._generation)
+        self._reset_seeds()
         self._tick = self.joint.tick
         self._ep_return[:] = 0.0
         self._ep_length[:] = 0
@@ -226,6 +308,12 @@ class DroneVecEnv(VecEnv):
         """This drone's slice of the joint step: obs, rewards, dones, infos."""
         self._tick += 1
         res = self.joint.step_if_ready(self._tick)
+        if self.joint.masked:
+            return self._masked_step(res)
+        return self._absorbing_step(res)
+
+    def _masked_step(self, res: StepResult) -> VecEnvStepReturn:
+        """``masked=True``: the crash ends the drone's episode; a silent done at the reset."""
         i = self.drone
         acted, crashed, done = res.acted[:, i], res.crashed[:, i], res.done
         rewards = res.rewards[:, i]
@@ -248,18 +336,48 @@ class DroneVecEnv(VecEnv):
         self._ep_length[reset] = 0
         return res.obs[:, i].copy(), rewards.astype(np.float32), dones, infos
 
+    def _absorbing_step(self, res: StepResult) -> VecEnvStepReturn:
+        """``masked=False``: a crashed drone is absorbed (zeros, reward 0) until its world ends."""
+        i = self.drone
+        acted, crashed, done = res.acted[:, i], res.crashed[:, i], res.done
+        rewards = res.rewards[:, i]
+        self._ep_return += rewards
+        self._ep_length += 1
+        flying_at_end = acted & ~crashed
+        obs = res.obs[:, i].copy()
+        dead = ~(done | flying_at_end)  # not flying in the returned observation
+        obs[dead] = 0.0
+        infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
+        for b in np.nonzero(crashed & ~done)[0]:
+            infos[b] = {"crashed": True}
+        for b in np.nonzero(done)[0]:
+            infos[b] = {
+                "terminal_observation": (
+                    res.final_obs[b, i].copy() if flying_at_end[b] else self._zeros[b].copy()
+                ),
+                "TimeLimit.truncated": bool(res.truncated[b] and flying_at_end[b]),
+                "episode": {"r": float(self._ep_return[b]), "l": int(self._ep_length[b]), "t": 0.0},
+            }
+            if crashed[b]:
+                infos[b]["crashed"] = True
+        self._ep_return[done] = 0.0
+        self._ep_length[done] = 0
+        return obs, rewards.astype(np.float32), done.copy(), infos
+
+    def state(self) -> np.ndarray:
+        """Global state of every world, (B, D_state) float32 (``envs.state``)."""
+        return self.joint.world.state()
+
     def close(self) -> None:
         """Nothing to release: the world is plain numpy."""
 
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
-        """Attribute of the shared world, once per selected world."""
-        if attr_name == "render_mode":
-            return [None] * len(list(self._get_indices(indices)))
-        return [getattr(self.joint.world, attr_name)] * len(list(self._get_indices(indices)))
+        """Attribute of the selected worlds (``envs.vec_slots``)."""
+        return get_world_attr(self.joint.world, attr_name, list(self._get_indices(indices)))
 
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
-        """Set an attribute of the shared world."""
-        setattr(self.joint.world, attr_name, value)
+        """Set an attribute of the selected worlds (``envs.vec_slots``)."""
+        set_world_attr(self.joint.world, attr_name, value, list(self._get_indices(indices)))
 
     def env_method(
         self,
@@ -268,90 +386,14 @@ class DroneVecEnv(VecEnv):
         indices: VecEnvIndices = None,
         **method_kwargs: Any,
     ) -> list[Any]:
-        """Call a method of the shared world once per selected world."""
-        method = getattr(self.joint.world, method_name)
-        return [method(*method_args, **method_kwargs) for _ in self._get_indices(indices)]
+        """Call a method for the selected worlds (``envs.vec_slots``): ``reset`` resets them."""
+        worlds = list(self._get_indices(indices))
+        return call_world_method(
+            self.joint, method_name, method_args, method_kwargs, worlds, [self.drone] * len(worlds)
+        )
 
     def env_is_wrapped(
         self, wrapper_class: type[gym.Wrapper], indices: VecEnvIndices = None
     ) -> list[bool]:
         """Return False for every world: the worlds are not gymnasium envs."""
-        return [False] * len(list(self._get_indices(indices)))
-
-
-class TeamVecEnv(VecEnv):
-    """One ``VecEnv`` over several drone views: B x K slots, drone-major (parameter sharing).
-
-    :param views: the drone views to concatenate (same joint world).
-    """
-
-    def __init__(self, views: Sequence[DroneVecEnv]) -> None:
-        if not views:
-            raise ValueError("TeamVecEnv needs at least one drone view")
-        self.views = list(views)
-        self.n_worlds = self.views[0].num_envs
-        self.drones = [v.drone for v in self.views]
-        super().__init__(
-            self.n_worlds * len(self.views),
-            self.views[0].observation_space,
-            self.views[0].action_space,
-        )
-
-    @property
-    def active(self) -> np.ndarray:
-        """(B x K,) each slot's drone is operative in the current step of its world."""
-        return np.concatenate([v.active for v in self.views])
-
-    def reset(self) -> np.ndarray:
-        """Observations (B x K, D) of a fresh episode in every world."""
-        return np.concatenate([v.reset() for v in self.views])
-
-    def step_async(self, actions: np.ndarray) -> None:
-        """Split the (B x K,) actions over the views."""
-        a = np.asarray(actions).reshape(-1)
-        if a.shape[0] != self.num_envs:
-            raise ValueError(f"expected {self.num_envs} actions, got shape {np.shape(actions)}")
-        b = self.n_worlds
-        for k, view in enumerate(self.views):
-            view.step_async(a[k * b : (k + 1) * b])
-
-    def step_wait(self) -> VecEnvStepReturn:
-        """Every view's slice of the joint step, concatenated."""
-        parts = [v.step_wait() for v in self.views]
-        obs = np.concatenate([p[0] for p in parts])
-        rewards = np.concatenate([p[1] for p in parts])
-        dones = np.concatenate([p[2] for p in parts])
-        infos: list[dict[str, Any]] = [info for p in parts for info in p[3]]
-        return obs, rewards, dones, infos
-
-    def close(self) -> None:
-        """Nothing to release."""
-
-    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
-        """Attribute of the shared world, once per selected slot."""
-        if attr_name == "render_mode":
-            return [None] * len(list(self._get_indices(indices)))
-        return [getattr(self.views[0].joint.world, attr_name)] * len(
-            list(self._get_indices(indices))
-        )
-
-    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
-        """Set an attribute of the shared world."""
-        setattr(self.views[0].joint.world, attr_name, value)
-
-    def env_method(
-        self,
-        method_name: str,
-        *method_args: Any,
-        indices: VecEnvIndices = None,
-        **method_kwargs: Any,
-    ) -> list[Any]:
-        """Call a method of the shared world once per selected slot."""
-        method = getattr(self.views[0].joint.world, method_name)
-        return [method(*method_args, **method_kwargs) for _ in self._get_indices(indices)]
-
-    def env_is_wrapped(
-        self, wrapper_class: type[gym.Wrapper], indices: VecEnvIndices = None
-    ) -> list[bool]:
-        """Return False for every slot: the worlds are not gymnasium envs."""
         return [False] * len(list(self._get_indices(indices)))

@@ -3,19 +3,25 @@
 A policy is ``learned`` (a run folder's final models, ``load_learned``) or one of the
 baselines of ``agents.baselines``; ``experiment.sections.PolicyName`` is the one list of
 names. ``build_teams`` turns names into ``TeamPolicy`` objects for ``agents.rollout``.
+``load_team`` is the same learned team for a user's own code: the run's world, its team and
+a ready PettingZoo env of that world.
 """
 
 from __future__ import annotations
 
 import contextlib
 import zipfile
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
-from typing import get_args
+from typing import Any, NamedTuple, get_args
+
+import numpy as np
 
 from dronesearch.agents.baselines import baseline_team, make_teammates
 from dronesearch.agents.team import LearnedTeam, MixedTeam, TeamPolicy
+from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import N_ACTIONS, BatchedSearchWorld
+from dronesearch.envs.drone_search_v0 import DroneSearchParallelEnv
 from dronesearch.experiment import rundir
 from dronesearch.experiment.config import ExperimentConfig
 from dronesearch.experiment.errors import UserError
@@ -113,6 +119,57 @@ def load_learned(run_dir: Path, cfg: ExperimentConfig) -> TeamPolicy:
         return team
     fixed = make_teammates(cfg.train.teammates, cfg.world, cfg.baselines, cfg.seed)
     return MixedTeam(team, learners, fixed, n)
+
+
+class LoadedTeam(NamedTuple):
+    """A trained run ready to play: ``world, team, env = load_team(run_dir)``."""
+
+    world: WorldConfig
+    """The run's world config (``config.yaml``'s ``world`` section)."""
+    team: TeamPolicy
+    """The learned team (with the run's fixed teammates, if it had any): ``team.act(obs
+    (B, N, D), episode_start (B,), deterministic)`` -> actions (B, N), for any number of
+    worlds, e.g. of an ``envs.core.BatchedSearchWorld`` of ``world``."""
+    env: DroneSearchParallelEnv
+    """A PettingZoo env of ``world`` (``envs.drone_search_v0``), not yet reset."""
+
+    def act(self, obs: Mapping[str, np.ndarray], deterministic: bool = True) -> dict[str, int]:
+        """Actions for ``env.agents`` from ``env``'s observations (its ``reset``/``step`` dict).
+
+        The episode start the team sees is ``env``'s first step; crashed drones (absent from
+        ``obs``) are left out. ``deterministic=False`` samples, reproducibly from the run's
+        ``eval.seed``.
+        """
+        agents = self.env.possible_agents
+        batch = np.zeros((1, len(agents), self.env.world.obs_dim), dtype=np.float32)
+        for i, agent in enumerate(agents):
+            if agent in obs:
+                batch[0, i] = obs[agent]
+        start = self.env.world.t[:1] == 0
+        actions = self.team.act(batch, start, deterministic)[0]
+        live = set(self.env.agents)
+        return {a: int(actions[i]) for i, a in enumerate(agents) if a in live}
+
+
+def load_team(run_dir: str | Path, render_mode: str | None = None, **env_kwargs: Any) -> LoadedTeam:
+    """A trained run's world config, its learned team and a ready env of its world.
+
+    ``run_dir`` is a ``dronesearch train`` run folder with its final models; ``render_mode``
+    and ``env_kwargs`` (``black_death``, ``oracle_state``, ``show_coverage``, ...) go to the
+    env. The models are checked against the run's config as ``dronesearch eval`` does::
+
+        loaded = load_team("runs/fast__seed0__...")  # or: world, team, env = load_team(...)
+        obs, _ = loaded.env.reset(seed=0)
+        while loaded.env.agents:
+            obs, rewards, term, trunc, infos = loaded.env.step(loaded.act(obs))
+
+    :raises UserError: not a run folder, no final models, or models that do not fit.
+    """
+    run = Path(run_dir)
+    cfg = rundir.read_config(run)
+    team = load_learned(run, cfg)
+    env = DroneSearchParallelEnv(config=cfg.world, render_mode=render_mode, **env_kwargs)
+    return LoadedTeam(cfg.world, team, env)
 
 
 @contextlib.contextmanager

@@ -1,7 +1,7 @@
 # Issue 9, goal 1: the tuned fast.yaml against the fast.yaml before the study, both at the
 # same 6 M world-step budget (under 5 minutes of training each), 3 drones x 3 targets, five
 # seeds, each evaluated greedily on 500 paired episodes (eval seed 12345) beside the baselines.
-# On 2 cores with --workers 2: 10 trials in 5 rounds of about 6 minutes.
+# Expected runtime on 2 cores (--workers 2): 10 trials in 5 rounds of about 7.5 minutes.
 #   dronesearch sweep configs/sweeps/fast_5min.yaml --workers 2
 name: fast_5min
 description: "tuned fast.yaml vs untuned, 6 M world-steps each, 5 seeds, greedy eval on 500 episodes"
