@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import math
 from collections.abc import Callable
+from pathlib import Path
 
 MAX_SEED = 2**32 - 1
 """numpy's seed sequences take any non-negative integer; SB3 and torch want 32 bits."""
@@ -49,3 +50,19 @@ positive_int = bounded_int(1, 10**9)
 """A whole number >= 1 (counts of episodes, steps, windows)."""
 seed_int = bounded_int(0, MAX_SEED)
 """A seed: a whole number in [0, 2**32 - 1]."""
+
+
+def output_file(text: str) -> Path:
+    """An argparse type: a file to write (not an existing folder), checked before the work."""
+    path = Path(text)
+    if path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text} is a folder; give a file name")
+    return path
+
+
+def output_folder(text: str) -> Path:
+    """An argparse type: a folder to write into (not an existing file)."""
+    path = Path(text)
+    if path.exists() and not path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text} is a file; give a folder")
+    return path

@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from dronesearch.cli.args import bounded_int, positive_int, seed_int
+from dronesearch.cli.args import bounded_int, output_folder, positive_int, seed_int
 from dronesearch.eval.evaluate import evaluate_config, evaluate_run
 from dronesearch.eval.policies import POLICIES
 from dronesearch.eval.report import format_table
@@ -67,7 +67,9 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     p.add_argument(
         "--n-worlds", type=bounded_int(1, 10_000), help="episodes played at once (eval.n_worlds)"
     )
-    p.add_argument("--out", type=Path, help="output folder (default: RUN/eval; none with --config)")
+    p.add_argument(
+        "--out", type=output_folder, help="output folder (default: RUN/eval; none with --config)"
+    )
     p.add_argument("--quiet", action="store_true", help="print only the table")
     return p
 

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dronesearch.cli.args import positive_int
+from dronesearch.cli.args import output_file, positive_int
 from dronesearch.eval.plots import plot_training
 from dronesearch.experiment import rundir
 from dronesearch.experiment.errors import UserError
@@ -39,7 +39,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0] if __doc__ else "")
     p.add_argument("run_dirs", nargs="+", type=Path, metavar="RUN_DIR", help="run folders")
     p.add_argument(
-        "--out", type=Path, help="PNG file (default: RUN_DIR/training.png of the first run)"
+        "--out", type=output_file, help="PNG file (default: RUN_DIR/training.png of the first run)"
     )
     p.add_argument(
         "--window",

@@ -16,7 +16,7 @@ import numpy as np
 from dronesearch.agents.baselines import baseline_team
 from dronesearch.agents.rollout import start_episode
 from dronesearch.agents.team import TeamPolicy
-from dronesearch.cli.args import bounded_float, bounded_int, positive_int, seed_int
+from dronesearch.cli.args import bounded_float, bounded_int, output_file, positive_int, seed_int
 from dronesearch.envs.render.episode import record_episode
 from dronesearch.envs.render.video import write_video
 from dronesearch.eval.policies import (
@@ -43,7 +43,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
         help=f"one of {', '.join(POLICIES)} (default: learned with a run, sweep with --config)",
     )
     p.add_argument(
-        "--out", type=Path, required=True, help="video file: .gif, or .mp4 (imageio-ffmpeg)"
+        "--out", type=output_file, required=True, help="video file: .gif, or .mp4 (imageio-ffmpeg)"
     )
     p.add_argument(
         "--episode",

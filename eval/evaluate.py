@@ -20,7 +20,7 @@ from dronesearch.eval.outputs import write_outputs
 from dronesearch.eval.paper import paper_figures
 from dronesearch.eval.policies import build_teams, check_policies, single_torch_thread
 from dronesearch.eval.stats import compare, summarize
-from dronesearch.experiment import rundir
+from dronesearch.experiment import records, rundir
 from dronesearch.experiment.config import ExperimentConfig
 from dronesearch.experiment.errors import UserError
 
@@ -52,6 +52,8 @@ def evaluate_config(
     # evaluation (and in ``dronesearch render --episode k``) whatever the number of episodes.
     n_worlds = cfg.eval.n_worlds if n_worlds is None else n_worlds
     teams = build_teams(names, cfg, run_dir)
+    if out_dir is not None:
+        records.check_writable(out_dir)  # before the episodes, not after
     per_episode: dict[str, dict[str, np.ndarray]] = {}
     timing: dict[str, float] = {}
     with single_torch_thread("learned" in teams):

@@ -36,6 +36,17 @@ def jsonable(value: Any) -> Any:
     return value
 
 
+def check_writable(folder: Path) -> None:
+    """Create ``folder`` and prove it takes a file, before any long work writes into it."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / f".write-test.{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        raise UserError(f"cannot write into {folder}: {exc.strerror or exc}") from None
+
+
 def write_json(path: Path, data: Any) -> None:
     """Write JSON via a temporary file and an atomic rename: readers never see half of it.
 

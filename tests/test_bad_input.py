@@ -7,6 +7,7 @@ status. Every row also checks that the output folder given to the command stays 
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -120,6 +121,49 @@ BIG = [
 ]
 CASES += BIG
 
+FILES = [
+    ("render-out-is-a-folder", ["render", "--config", SMOKE, "--out", "{out}"], "is a folder"),
+    ("plot-out-is-a-folder", ["plot", "{out}", "--out", "{out}"], "is a folder"),
+    ("eval-out-is-a-file", ["eval", "--config", SMOKE, "--out", "{out}/keep.txt"], "is a file"),
+    ("train-out-is-a-file", ["train", SMOKE, "--out", "{out}/keep.txt"], "is a file"),
+    (
+        "eval-out-read-only",
+        ["eval", "--config", SMOKE, "--episodes", "2", "--out", "{ro}/e"],
+        "cannot write into",
+    ),
+    ("train-out-read-only", ["train", SMOKE, "--out", "{ro}/runs"], "cannot create"),
+    ("resume-not-a-run", ["train", "--resume", "{out}"], "is not a run folder"),
+    ("eval-not-a-run", ["eval", "{out}"], "is not a run folder"),
+    ("plot-not-a-run", ["plot", "{out}"], "is not a run folder"),
+]
+CASES += FILES
+
+RANGES = [
+    ("zero-n-steps", ["train", SMOKE, "--set", "learner.n_steps=0"], "learner.n_steps: 0"),
+    ("zero-worlds", ["train", SMOKE, "--set", "train.n_worlds=0"], "train.n_worlds: 0"),
+    ("negative-max-steps", ["train", SMOKE, "--set", "world.max_steps=-1"], "world.max_steps"),
+    ("gamma-above-one", ["train", SMOKE, "--set", "learner.gamma=1.5"], "learner.gamma: 1.5"),
+    ("no-targets", ["train", SMOKE, "--set", "world.n_targets=0"], "world.n_targets: 0"),
+    (
+        "teammate-out-of-team",
+        ["train", SMOKE, "--set", "train.teammates={{5: random}}"],
+        "train.teammates names drones [5]",
+    ),
+    ("unknown-algo", ["train", SMOKE, "--set", "learner.algo=DQN"], "learner.algo: 'DQN'"),
+    (
+        "unknown-feature",
+        ["train", SMOKE, "--set", "world.observation.features=[bogus]"],
+        "world.observation.features.0",
+    ),
+    ("negative-config-seed", ["train", SMOKE, "--set", "seed=-1"], "seed: -1"),
+    (
+        "eval-episodes-set-zero",
+        ["eval", "--config", SMOKE, "--set", "eval.episodes=0"],
+        "eval.episodes: 0",
+    ),
+]
+CASES += RANGES
+
 
 def _files(folder: Path) -> dict[str, bytes]:
     return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
@@ -130,13 +174,18 @@ def test_bad_input_is_refused_cleanly(argv, needle, tmp_path, capsys, monkeypatc
     out = tmp_path / "out"
     out.mkdir()
     (out / "keep.txt").write_text("already here")
+    ro = tmp_path / "read_only"
+    ro.mkdir()
+    ro.chmod(0o555)  # root ignores modes: the tests run as root here, so mount-like checks
     dup = tmp_path / "dup.yaml"
     dup.write_text("world:\n  n_drones: 3\n  n_drones: 4\n")
     latin1 = tmp_path / "latin1.yaml"
     latin1.write_bytes("name: caf\xe9\n".encode("latin-1"))
     monkeypatch.chdir(tmp_path)  # anything written by mistake lands here, and is checked
     before = _files(tmp_path)
-    args = [a.format(out=out, dup=dup, latin1=latin1) for a in argv]
+    if "{ro}" in " ".join(argv) and os.access(ro, os.W_OK):
+        pytest.skip("the file mode does not stop this user (root) from writing")
+    args = [a.format(out=out, dup=dup, latin1=latin1, ro=ro) for a in argv]
     try:
         status = main(args)
     except SystemExit as exc:  # argparse's usage errors exit 2 from inside the command
@@ -150,4 +199,4 @@ def test_bad_input_is_refused_cleanly(argv, needle, tmp_path, capsys, monkeypatc
 
 
 def test_there_are_many_cases():
-    assert len(CASES) >= 35
+    assert len(CASES) >= 60  # with tests/test_faults.py: signals, locks, damaged runs

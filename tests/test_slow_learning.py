@@ -1,7 +1,8 @@
 """Long learning checks on the paper's world (``make test-slow``; CI skips them).
 
-They train ``configs/fast.yaml`` for part of its budget and check the learned team against
-the baselines on fixed paired evaluation episodes. About 5 minutes on 2 cores.
+They train ``configs/fast.yaml`` for its whole budget (6 M world-steps) and check the greedy
+learned team against the baselines on fixed paired evaluation episodes. About 5 minutes on
+2 cores.
 """
 
 from __future__ import annotations
@@ -19,13 +20,14 @@ FAST = Path(__file__).resolve().parent.parent / "configs" / "fast.yaml"
 
 @pytest.mark.slow
 def test_fast_config_learns_to_search_the_paper_world(tmp_path: Path) -> None:
-    # 5 M world-steps: about 40% of fast.yaml's budget. On seed 0 the training return had
-    # passed 2400 (90% of episodes finding every target) by then.
-    cfg = load_config(FAST, ["train.total_steps=5000000", "train.final_eval_episodes=0"])
+    # Seed 0 of configs/sweeps/fast_5min.yaml scored 2255.1 greedy on 500 episodes (68%
+    # finding every target, no crash); the thresholds leave room for another machine's
+    # floating point and the 100-episode sample.
+    cfg = load_config(FAST, ["train.final_eval_episodes=0"])
     run = train_run(cfg, tmp_path, progress=False)
     summary = evaluate_run(run, ["learned", "wall_avoiding"], episodes=100, write=False)
     learned = summary["policies"]["learned"]
     baseline = summary["policies"]["wall_avoiding"]
-    assert learned["team_return"]["mean"] > 1500
-    assert learned["team_return"]["mean"] > baseline["team_return"]["mean"] + 1000
-    assert learned["crashes_per_episode"] < 0.1
+    assert learned["team_return"]["mean"] > 2000
+    assert learned["team_return"]["mean"] > baseline["team_return"]["mean"] + 1500
+    assert learned["crashes_per_episode"] < 0.05
