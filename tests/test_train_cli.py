@@ -212,5 +212,6 @@ def test_nan_stops_with_a_clear_error(tmp_path: Path) -> None:
     run = only_run(out)
     summary = json.loads((run / "summary.json").read_text())
     assert summary["status"] == "diverged"
-    assert "last good checkpoint" in proc.stderr
+    # The first update may already blow the weights up (then there is no checkpoint yet).
+    assert "last good checkpoint" in proc.stderr or "no checkpoint had been written" in proc.stderr
     assert not (run / "models").exists()
