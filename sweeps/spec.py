@@ -28,9 +28,17 @@ import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from dronesearch.experiment.config import ExperimentConfig, read_yaml, validate_config
 from dronesearch.experiment.errors import ConfigError
@@ -41,6 +49,20 @@ _RESERVED = {
     "seed": "list the seeds in the sweep's `seeds:` instead",
     "name": "the sweep's `name:` names every trial",
 }
+
+
+def _unique_seeds(seeds: list[int]) -> list[int]:
+    if len(set(seeds)) != len(seeds):
+        raise ValueError(f"seeds repeat: {seeds}")
+    return seeds
+
+
+Seeds = Annotated[
+    list[Annotated[int, Field(ge=0, le=2**32 - 1)]],
+    Field(min_length=1),
+    AfterValidator(_unique_seeds),
+]
+"""The seeds of a sweep or a study: at least one, each once."""
 BASE_KEY = "base"
 """The grid key that switches the whole base config file."""
 
@@ -77,7 +99,7 @@ class SweepSpec(_Strict):
     """Key path -> values; the trials are the cartesian product (in file order)."""
     overrides: dict[str, Any] = Field(default_factory=dict)
     """Key path -> value for every trial."""
-    seeds: list[int] = Field(default_factory=lambda: [0], min_length=1)
+    seeds: Seeds = Field(default_factory=lambda: [0])
     """Seeds; each grid point runs once per seed."""
     eval: SweepEval = Field(default_factory=SweepEval)
 
@@ -106,13 +128,6 @@ class SweepSpec(_Strict):
             if key == BASE_KEY and not all(isinstance(v, str) for v in values):
                 raise ValueError(f"{key}: values must be config file paths, got {values}")
         return grid
-
-    @field_validator("seeds")
-    @classmethod
-    def _unique_seeds(cls, seeds: list[int]) -> list[int]:
-        if len(set(seeds)) != len(seeds):
-            raise ValueError(f"seeds repeat: {seeds}")
-        return seeds
 
     @model_validator(mode="after")
     def _consistent(self) -> SweepSpec:

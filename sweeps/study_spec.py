@@ -36,7 +36,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from dronesearch.experiment.config import ExperimentConfig, read_yaml, validate_config
 from dronesearch.experiment.errors import ConfigError
-from dronesearch.sweeps.spec import _KEY, _describe, _set_path, resolve_base
+from dronesearch.sweeps.spec import _KEY, Seeds, _describe, _set_path, resolve_base
 
 
 class _Strict(BaseModel):
@@ -166,7 +166,7 @@ class StudySpec(_Strict):
     overrides: dict[str, Any] = Field(default_factory=dict)
     space: dict[str, Distribution] = Field(min_length=1)
     trials: int = Field(20, ge=1)
-    seeds: list[int] = Field(default_factory=lambda: [0], min_length=1)
+    seeds: Seeds = Field(default_factory=lambda: [0])
     objective: Objective = Field(default_factory=Objective)
     pruning: Pruning | None = Field(default_factory=Pruning)
     """``null``: no pruning."""
@@ -182,13 +182,6 @@ class StudySpec(_Strict):
             if head in _RESERVED:
                 raise ValueError(f"{key!r} cannot be tuned: {_RESERVED[head]}")
         return value
-
-    @field_validator("seeds")
-    @classmethod
-    def _unique_seeds(cls, seeds: list[int]) -> list[int]:
-        if len(set(seeds)) != len(seeds):
-            raise ValueError(f"seeds repeat: {seeds}")
-        return seeds
 
     @model_validator(mode="after")
     def _apart(self) -> StudySpec:
