@@ -15,7 +15,7 @@ eval:                         # the evaluation after training (defaults: the con
 
 ``grid`` may also hold ``base: [a.yaml, b.yaml]`` to compare whole configs (then the top-level
 ``base`` must be absent). ``load_sweep`` validates the file and then *every trial's config*
-with ``dronesearch.config.validate_config``, so a misspelt key path or a bad value fails
+with ``dronesearch.experiment.config.validate_config``, so a misspelt key path or a bad value fails
 before anything runs, as a ``ConfigError`` naming the key path.
 """
 

@@ -2,7 +2,7 @@
 
 The loop is the coordinator's (``agents.coordinator``): one ``train_iteration()`` is
 ``n_steps`` lockstep ticks of all worlds plus one update of every drone's model. Around it
-this module keeps the run folder (``train.rundir``): per-episode metrics and TensorBoard
+this module keeps the run folder (``experiment.rundir``): per-episode metrics and TensorBoard
 scalars, atomic checkpoints every ``train.checkpoint_every_steps`` world-steps, the final
 models, and a summary with a quick evaluation.
 
