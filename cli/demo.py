@@ -1,11 +1,11 @@
 """``dronesearch demo``: the README's main job, end to end in a few minutes.
 
-1. trains ``configs/fast.yaml`` (independent A2C per drone, 64 worlds) for a short budget;
+1. trains ``configs/fast.yaml`` (independent A2C per drone, 64 worlds) for its budget
+   (6 M world-steps, under 5 minutes here), or ``--steps``;
 2. evaluates the trained team against the random, wall-avoiding and sweep baselines on the
    same paired episodes and prints the table (beside the paper's figures). The learned team
-   samples its actions here: after a short training its sampled policy is the better one
-   (measured at 5 M world-steps in docs/REPRODUCTION.md), while after fast.yaml's full
-   budget greedy and sampled agree;
+   samples its actions here: at this budget its sampled policy scored as well as or better
+   than its greedy one on 2 of 3 seeds (docs/REPRODUCTION.md);
 3. plots the training curve (as the paper's Fig. 5) and renders one episode of the learned
    team as a GIF.
 
@@ -36,8 +36,8 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     parser.add_argument(
         "--steps",
         type=bounded_int(1, 10**10),
-        default=4_000_000,
-        help="training budget in world-steps (default %(default)s: about 3.5 minutes here)",
+        default=None,
+        help="training budget in world-steps (default: the config's train.total_steps)",
     )
     parser.add_argument(
         "--episodes",
@@ -53,8 +53,6 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
 def main(argv: list[str], prog: str = "dronesearch demo") -> int:
     """Train briefly, evaluate against the baselines, plot and render."""
     args = build_parser(prog).parse_args(argv)
-    if args.steps < 1 or args.episodes < 1:
-        raise UserError("--steps and --episodes must be positive")
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
     before = set(out.iterdir())
@@ -67,10 +65,10 @@ def main(argv: list[str], prog: str = "dronesearch demo") -> int:
         "--set",
         "train.time_budget_s=null",
         "--set",
-        f"train.total_steps={args.steps}",
-        "--set",
         "train.final_eval_episodes=0",
     ]
+    if args.steps is not None:
+        train_args += ["--set", f"train.total_steps={args.steps}"]
     if args.no_progress:
         train_args.append("--no-progress")
     _run("train", train_args)
