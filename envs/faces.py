@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any, TypeVar
 
 import numpy as np
@@ -144,3 +144,24 @@ def fill_shared_docs(cls: type[T]) -> type[T]:
         doc = doc.replace("{" + key + "}", text)
     cls.__doc__ = doc
     return cls
+
+
+Teammate = TypeVar("Teammate", bound=Callable[..., Any])
+
+
+def resolve_teammates(
+    teammates: Teammate | Mapping[int, Teammate] | None, drone: int, n: int, default: Teammate
+) -> dict[int, Teammate]:
+    """The policy of every drone but ``drone``: one for all, one per drone, or ``default``."""
+    others = [i for i in range(n) if i != drone]
+    given: Mapping[int, Teammate]
+    if teammates is None:
+        given = {}
+    elif callable(teammates):
+        given = dict.fromkeys(others, teammates)
+    else:
+        given = teammates
+    bad = sorted(set(given) - set(others))
+    if bad:
+        raise ValueError(f"teammates must be keyed by the other drones {others}, got {bad}")
+    return {i: given.get(i, default) for i in others}

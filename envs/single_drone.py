@@ -17,6 +17,7 @@ from dronesearch.envs.faces import (
     check_action,
     check_render_mode,
     fill_shared_docs,
+    resolve_teammates,
     resolve_world_config,
     team_stats,
 )
@@ -136,19 +137,9 @@ class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
         self.drone = drone
         self.render_mode = render_mode
         self.show_coverage = show_coverage
-        others = [i for i in range(n) if i != drone]
-        given: Mapping[int, TeammatePolicy]
-        if teammates is None:
-            given = {}
-        elif callable(teammates):
-            given = dict.fromkeys(others, teammates)
-        else:
-            given = teammates
-        bad = sorted(set(given) - set(others))
-        if bad:
-            raise ValueError(f"teammates must be keyed by the other drones {others}, got {bad}")
-        default = RandomTeammate(self)
-        self.teammates: dict[int, TeammatePolicy] = {i: given.get(i, default) for i in others}
+        self.teammates: dict[int, TeammatePolicy] = resolve_teammates(
+            teammates, drone, n, RandomTeammate(self)
+        )
         self.world = BatchedSearchWorld(
             self.cfg, n_worlds=1, seed=None, autoreset=False, track_coverage=show_coverage
         )

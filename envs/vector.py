@@ -37,7 +37,7 @@ from gymnasium.vector.utils import batch_space
 
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import N_ACTIONS, BatchedSearchWorld
-from dronesearch.envs.faces import resolve_world_config, team_stats
+from dronesearch.envs.faces import resolve_teammates, resolve_world_config, team_stats
 from dronesearch.envs.single_drone import RandomTeammate
 
 if TYPE_CHECKING:  # envs.vec_env imports SB3 (and torch); this env must not need them
@@ -100,19 +100,9 @@ class DroneSearchVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         self.max_episode_steps = max_episode_steps
         self.limit = min(self.cfg.max_steps, max_episode_steps or self.cfg.max_steps)
         """The step at which an episode is truncated."""
-        others = [i for i in range(n) if i != drone]
-        given: Mapping[int, TeammatePolicy]
-        if teammates is None:
-            given = {}
-        elif callable(teammates):
-            given = dict.fromkeys(others, teammates)
-        else:
-            given = teammates
-        bad = sorted(set(given) - set(others))
-        if bad:
-            raise ValueError(f"teammates must be keyed by the other drones {others}, got {bad}")
-        default = RandomTeammate(self)
-        self.teammates: dict[int, TeammatePolicy] = {i: given.get(i, default) for i in others}
+        self.teammates: dict[int, TeammatePolicy] = resolve_teammates(
+            teammates, drone, n, RandomTeammate(self)
+        )
         self.world = BatchedSearchWorld(self.cfg, n_worlds=num_envs, seed=None, autoreset=True)
         self.single_observation_space = spaces.Box(
             self.world.obs_low, self.world.obs_high, dtype=np.float32
