@@ -59,7 +59,7 @@ class WorldArrays(Protocol):
     """(B, N, cells) each drone's swept cells, if the ``coverage`` feature is on."""
 
 
-PAPER_FEATURES: tuple[tuple[str, float, float], ...] = (
+KINEMATICS: tuple[tuple[str, float, float], ...] = (
     ("x", 0.0, 1.0),
     ("y", 0.0, 1.0),
     ("motion_cos", -1.0, 1.0),
@@ -67,6 +67,12 @@ PAPER_FEATURES: tuple[tuple[str, float, float], ...] = (
     ("speed", 0.0, 2.0),
     ("yaw_cos", -1.0, 1.0),
     ("yaw_sin", -1.0, 1.0),
+)
+"""A drone's normalized kinematics (name, low, high): the head of its observation and its
+block of the global state (``envs.state``)."""
+
+PAPER_FEATURES: tuple[tuple[str, float, float], ...] = (
+    *KINEMATICS,
     ("wall_west", 0.0, 1.0),
     ("wall_east", 0.0, 1.0),
     ("wall_south", 0.0, 1.0),

@@ -32,7 +32,7 @@ from typing import Protocol
 import numpy as np
 
 from dronesearch.envs.config import WorldConfig
-from dronesearch.envs.observation import WorldArrays
+from dronesearch.envs.observation import KINEMATICS, WorldArrays
 
 
 class StateArrays(WorldArrays, Protocol):
@@ -44,16 +44,7 @@ class StateArrays(WorldArrays, Protocol):
     """(B, T, 2) target positions, m."""
 
 
-DRONE_STATE: tuple[tuple[str, float, float], ...] = (
-    ("x", 0.0, 1.0),
-    ("y", 0.0, 1.0),
-    ("motion_cos", -1.0, 1.0),
-    ("motion_sin", -1.0, 1.0),
-    ("speed", 0.0, 2.0),
-    ("yaw_cos", -1.0, 1.0),
-    ("yaw_sin", -1.0, 1.0),
-    ("operative", 0.0, 1.0),
-)
+DRONE_STATE: tuple[tuple[str, float, float], ...] = (*KINEMATICS, ("operative", 0.0, 1.0))
 """One drone's block of the state: name, low, high."""
 
 
