@@ -73,11 +73,8 @@ def main(argv: list[str], prog: str = "dronesearch train") -> int:
             run_dir = train_run(
                 cfg, args.out or Path("runs"), progress=not args.no_progress, command=command
             )
-    except TrainingInterruptedError as exc:
+    except TrainingInterruptedError as exc:  # a plain Ctrl-C is the dispatcher's (cli.main)
         print(f"{prog}: {exc}", file=sys.stderr)
-        return 130
-    except KeyboardInterrupt:
-        print(f"{prog}: interrupted", file=sys.stderr)
         return 130
     summary = rundir.read_summary(run_dir) or {}
     print(format_summary(summary))
