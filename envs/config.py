@@ -15,7 +15,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 MAX_COVERAGE_CELLS = 100_000
 """Every world keeps a coverage grid per drone; beyond this it outgrows memory and time."""
 
-FeatureName = Literal["paper", "time", "coverage"]
+FeatureName = Literal["paper", "time", "coverage", "frontier"]
 StartPattern = Literal["corner", "random", "edge"]
 
 
@@ -69,7 +69,7 @@ class ObservationConfig(_Strict):
     features: list[FeatureName] = Field(
         default_factory=lambda: list[FeatureName](["paper"]), min_length=1
     )
-    """Feature groups, in order: ``paper``, ``time``, ``coverage``."""
+    """Feature groups, in order: ``paper``, ``time``, ``coverage``, ``frontier``."""
     coverage_cell_m: float = Field(5.0, ge=0.5, le=1000.0)
     """Side of one cell of the coverage memory grid, metres (60 x 45 m -> 12 x 9 cells)."""
     wall_distance_cap_m: float = Field(10.0, gt=0.0, le=10_000.0)

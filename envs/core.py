@@ -35,7 +35,7 @@ import numpy as np
 
 from dronesearch.envs.camera import CoverageStencil, Sector
 from dronesearch.envs.config import WorldConfig
-from dronesearch.envs.observation import ObservationBuilder, observation_bounds
+from dronesearch.envs.observation import ObservationBuilder, needs_coverage, observation_bounds
 from dronesearch.envs.results import EPISODE_KEYS, StepResult, episode_stats
 from dronesearch.envs.state import StateBuilder, state_bounds
 
@@ -105,7 +105,7 @@ class BatchedSearchWorld:
         self.autoreset = autoreset
         self.obs_low, self.obs_high = observation_bounds(cfg)
         self.obs_dim = int(self.obs_low.shape[0])
-        self.track_coverage = track_coverage or "coverage" in cfg.observation.features
+        self.track_coverage = track_coverage or needs_coverage(cfg)
         self._stencil = CoverageStencil(cfg) if self.track_coverage else None
         # Per-action table: the commanded direction of motion (rad), speed (m/s) and camera
         # turn (rad) of each action, before noise; indexed [quantity, action].

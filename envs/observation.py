@@ -23,7 +23,12 @@ index  name            min   max   meaning
 ``time`` adds one value, ``battery_left`` in [0, 1]: 1 - step / max_steps.
 ``coverage`` adds rows x cols values in {0, 1}, ``coverage_r{row}_c{col}`` (row 0 at the south
 wall, column 0 at the west wall): 1 if this drone's own camera has swept the cell's centre in
-this episode. The test ``tests/test_observation.py`` checks this table against the code.
+this episode. ``frontier`` adds four values from the same memory, for a policy that searches
+closed-loop: ``frontier_cos`` and ``frontier_sin`` (in [-1, 1]), the direction from the drone
+to the centre of the nearest cell its own camera has not swept; ``frontier_distance`` (in
+[0, 1]), that distance over the area's diagonal; ``swept_fraction`` (in [0, 1]), the share of
+cells it has swept. With every cell swept the first three are 0. The test
+``tests/test_observation.py`` checks this table against the code.
 """
 
 from __future__ import annotations
@@ -33,6 +38,7 @@ from typing import Protocol
 
 import numpy as np
 
+from dronesearch.envs.camera import cell_centres
 from dronesearch.envs.config import WorldConfig
 
 
@@ -56,7 +62,7 @@ class WorldArrays(Protocol):
     t: np.ndarray
     """(B,) steps taken in the episode."""
     coverage: np.ndarray | None
-    """(B, N, cells) each drone's swept cells, if the ``coverage`` feature is on."""
+    """(B, N, cells) each drone's swept cells, if ``coverage`` or ``frontier`` is on."""
 
 
 KINEMATICS: tuple[tuple[str, float, float], ...] = (
@@ -79,6 +85,23 @@ PAPER_FEATURES: tuple[tuple[str, float, float], ...] = (
     ("wall_north", 0.0, 1.0),
     ("found_fraction", 0.0, 1.0),
 )
+
+
+FRONTIER_FEATURES: tuple[tuple[str, float, float], ...] = (
+    ("frontier_cos", -1.0, 1.0),
+    ("frontier_sin", -1.0, 1.0),
+    ("frontier_distance", 0.0, 1.0),
+    ("swept_fraction", 0.0, 1.0),
+)
+"""The ``frontier`` group: the nearest cell this drone has not swept, and its share swept."""
+
+MEMORY_GROUPS = frozenset({"coverage", "frontier"})
+"""Feature groups read from each drone's swept-cell memory (the world keeps it for them)."""
+
+
+def needs_coverage(cfg: WorldConfig) -> bool:
+    """Whether the observation reads the per-drone coverage memory."""
+    return not MEMORY_GROUPS.isdisjoint(cfg.observation.features)
 
 
 @dataclass(frozen=True)
@@ -110,6 +133,9 @@ def observation_layout(cfg: WorldConfig) -> list[FeatureSlot]:
             for r in range(rows):
                 for c in range(cols):
                     add(f"coverage_r{r}_c{c}", group, 0.0, 1.0)
+        elif group == "frontier":
+            for name, low, high in FRONTIER_FEATURES:
+                add(name, group, low, high)
     return slots
 
 
@@ -150,6 +176,13 @@ class ObservationBuilder:
         self.per_target = np.full(cfg.n_targets, 1.0 / cfg.n_targets)
         self.zero, self.two = np.float32(0), np.float32(2)  # numpy scalars are cheaper in ufuncs
         self.paper_only = cfg.observation.features == ["paper"]
+        if "frontier" in cfg.observation.features:
+            centres = cell_centres(cfg)  # (cells, 2)
+            self.centres_x, self.centres_y = centres[:, 0].copy(), centres[:, 1].copy()
+            self.inv_diag = np.float32(1.0 / np.hypot(cfg.area_width_m, cfg.area_height_m))
+            self.inv_cells = np.float32(1.0 / len(centres))
+            self.far = np.float32(1e12)  # beyond any squared distance inside the area
+            self.tiny = np.float32(1e-12)
 
     def __call__(self, world: WorldArrays, worlds: np.ndarray | None = None) -> np.ndarray:
         """Observations of all worlds, or of the worlds in the index array ``worlds``."""
@@ -171,6 +204,35 @@ class ObservationBuilder:
                 cells = world.coverage.shape[2]
                 out[..., i : i + cells] = world.coverage[sel]
                 i += cells
+            elif group == "frontier":
+                assert world.coverage is not None
+                out[..., i : i + len(FRONTIER_FEATURES)] = self._frontier(world.coverage[sel], pos)
+                i += len(FRONTIER_FEATURES)
+        return out
+
+    def _frontier(self, coverage: np.ndarray, pos: np.ndarray) -> np.ndarray:
+        """The ``frontier`` features (M, N, 4) from the swept cells (M, N, cells) and positions.
+
+        Swept cells are pushed out of reach by a large added distance instead of masked
+        indexing (several times faster on these small arrays).
+        """
+        dx = self.centres_x - pos[..., 0:1]  # (M, N, cells), drone -> cell centre
+        dy = self.centres_y - pos[..., 1:2]
+        d2 = dx * dx
+        d2 += dy * dy
+        d2 += coverage * self.far
+        nearest = np.argmin(d2, axis=2)[..., None]
+        vx = np.take_along_axis(dx, nearest, axis=2)[..., 0]
+        vy = np.take_along_axis(dy, nearest, axis=2)[..., 0]
+        dist = np.sqrt(vx * vx + vy * vy)
+        swept = np.count_nonzero(coverage, axis=2)
+        left = (swept < coverage.shape[2]) & (dist > 0)
+        inv = np.where(left, 1 / np.maximum(dist, self.tiny), self.zero)
+        out = np.empty((*pos.shape[:2], len(FRONTIER_FEATURES)), dtype=np.float32)
+        np.multiply(vx, inv, out=out[..., 0])
+        np.multiply(vy, inv, out=out[..., 1])
+        np.minimum(np.where(left, dist, self.zero) * self.inv_diag, 1, out=out[..., 2])
+        np.multiply(swept, self.inv_cells, out=out[..., 3])
         return out
 
     def _paper(self, world: WorldArrays, sel: slice | np.ndarray, pos: np.ndarray) -> np.ndarray:

@@ -30,7 +30,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from dronesearch.agents.config import BaselinesConfig, LearnerConfig
 from dronesearch.envs.config import WorldConfig
-from dronesearch.envs.observation import PAPER_FEATURES
+from dronesearch.envs.observation import observation_layout
 from dronesearch.experiment.errors import ConfigError
 from dronesearch.experiment.sections import EvalConfig, TrainConfig
 
@@ -98,8 +98,7 @@ def memory_estimate_bytes(cfg: ExperimentConfig) -> int:
     world = cfg.world
     rows, cols = world.grid_shape
     cells = rows * cols
-    groups = {"paper": len(PAPER_FEATURES), "time": 1, "coverage": cells}
-    obs_dim = sum(groups.get(g, cells) for g in world.observation.features)
+    obs_dim = len(observation_layout(world))
     learners = 1 if cfg.learner.sharing == "shared" else len(cfg.learner_drones)
     slots = cfg.train.n_worlds * cfg.learner.n_steps * (world.n_drones if learners == 1 else 1)
     buffers = 2 * learners * slots * (obs_dim + 8) * 4

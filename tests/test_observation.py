@@ -92,3 +92,42 @@ def test_bounds_are_float32_and_hold_for_a_crashed_drone():
     assert w.obs_low.dtype == np.float32 and w.obs_high.dtype == np.float32
     assert np.all(r.obs >= w.obs_low) and np.all(r.obs <= w.obs_high)
     assert r.obs[0, 0, 0] == 0.0 and r.obs[0, 0, 7] == 0.0  # shown on the wall it crossed
+
+
+def test_frontier_points_at_the_nearest_cell_this_drone_has_not_swept():
+    cfg = WorldConfig(observation={"features": ["paper", "frontier"]})
+    w = BatchedSearchWorld(cfg, 1, seed=0, autoreset=False)
+    i = {s.name: s.index for s in observation_layout(cfg)}
+    assert [s.name for s in observation_layout(cfg)][12:] == [
+        "frontier_cos",
+        "frontier_sin",
+        "frontier_distance",
+        "swept_fraction",
+    ]
+    assert w.coverage is not None
+    w.coverage[:] = True
+    w.coverage[0, 0, 5 * 12 + 7] = False  # row 5, column 7: centre (37.5, 27.5)
+    w.coverage[0, 1, 0] = False  # centre (2.5, 2.5)
+    w.pos[0, :] = [[32.5, 27.5], [10.0, 2.5], [30.0, 20.0]]
+    o = build_observations(w)[0]
+    assert o[0, [i["frontier_cos"], i["frontier_sin"]]] == pytest.approx([1.0, 0.0])
+    assert o[0, i["frontier_distance"]] == pytest.approx(5.0 / 75.0)
+    assert o[1, [i["frontier_cos"], i["frontier_sin"]]] == pytest.approx([-1.0, 0.0])
+    assert o[1, i["frontier_distance"]] == pytest.approx(7.5 / 75.0)
+    assert o[0, i["swept_fraction"]] == pytest.approx(107 / 108)
+    # every cell swept: no direction, no distance
+    assert o[2, i["frontier_cos"] : i["frontier_distance"] + 1] == pytest.approx([0, 0, 0])
+    assert o[2, i["swept_fraction"]] == 1.0
+
+
+def test_frontier_keeps_the_coverage_memory_and_stays_in_bounds():
+    cfg = WorldConfig(observation={"features": ["paper", "time", "frontier"]})
+    w = BatchedSearchWorld(cfg, 4, seed=3)
+    low, high = w.obs_low, w.obs_high
+    rng = np.random.default_rng(0)
+    swept = []
+    for _ in range(60):
+        obs = w.step(rng.integers(0, 4, size=(4, 3))).obs
+        assert np.all(obs >= low) and np.all(obs <= high)
+        swept.append(obs[..., -1].mean())
+    assert swept[-1] > swept[0]  # the drones sweep new cells as they fly
