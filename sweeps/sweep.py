@@ -137,23 +137,29 @@ def run_sweep(
     worker process ends, and ``KeyboardInterrupt`` is raised once the summary is written.
     """
     sweep_dir = Path(out) / sweep.spec.name
-    tasks = [t for t in tasks_for(sweep, sweep_dir) if only is None or only(t.trial_id)]
+    every_task = tasks_for(sweep, sweep_dir)
+    tasks = [t for t in every_task if only is None or only(t.trial_id)]
     if not tasks:
         raise UserError(f"no trial of {sweep.path} matches --only")
     check_stale(tasks)
     with folder_lock(sweep_dir, "sweep folder"), _stop_on_signals(sweep_dir):
-        return _run_locked(sweep, sweep_dir, tasks, backend, trial_fn, log)
+        return _run_locked(sweep, sweep_dir, tasks, every_task, backend, trial_fn, log)
 
 
 def _run_locked(
     sweep: Sweep,
     sweep_dir: Path,
     tasks: list[TrialTask],
+    every_task: list[TrialTask],
     backend: Backend,
     trial_fn: TrialFn | None,
     log: Callable[[str], None],
 ) -> SweepOutcome:
-    """The body of ``run_sweep``, with the sweep folder's lock held."""
+    """The body of ``run_sweep``, with the sweep folder's lock held.
+
+    ``tasks`` are the trials to run (``--only``); the report covers ``every_task`` done so
+    far, so a sweep run piece by piece still summarises all its finished trials.
+    """
     from dronesearch.sweeps.report import write_report  # lazy import: matplotlib is slow to import
 
     (sweep_dir / STOP_FILE).unlink(missing_ok=True)  # left by an earlier, stopped driver
@@ -185,13 +191,28 @@ def _run_locked(
             log(f"[{len(ran)}/{len(pending)}] {_one_line(outcome)}")
     finally:
         ordered = {t.trial_id: results[t.trial_id] for t in tasks if t.trial_id in results}
-        write_report(sweep, sweep_dir, ordered)
+        reported = {**_done_elsewhere(every_task, tasks), **ordered}
+        write_report(
+            sweep,
+            sweep_dir,
+            {t.trial_id: reported[t.trial_id] for t in every_task if t.trial_id in reported},
+        )
     outcome_ = SweepOutcome(sweep_dir=sweep_dir, results=ordered, ran=ran, skipped=skipped)
     log(
         f"sweep {sweep.spec.name}: {len(ordered) - len(outcome_.failed)} ok, "
         f"{len(outcome_.failed)} failed; summary in {sweep_dir / 'summary.csv'}"
     )
     return outcome_
+
+
+def _done_elsewhere(every_task: list[TrialTask], tasks: list[TrialTask]) -> dict[str, Any]:
+    """Results of the finished trials outside ``tasks`` (run earlier, with another --only)."""
+    selected = {t.trial_id for t in tasks}
+    return {
+        t.trial_id: records.read_json(t.trial_dir / RESULT_FILE) or {}
+        for t in every_task
+        if t.trial_id not in selected and trial_state(t) == "done"
+    }
 
 
 @contextmanager

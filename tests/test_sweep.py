@@ -382,3 +382,27 @@ def test_iqm_over_seeds_drops_the_outlying_quarters():
         np.array([2600.0, 2650.0, 1400.0, 2655.0, 2640.0, 2630.0, 2645.0, 2000.0])
     )
     assert iqm_with_ci(np.array([np.nan]))["iqm"] is None
+
+
+def test_a_sweep_run_piece_by_piece_with_only_summarises_every_finished_trial(tmp_path):
+    path = write_sweep(tmp_path, TINY)
+    out = tmp_path / "out"
+    quiet = {"log": lambda _: None}
+    run_sweep(
+        load_sweep(path), out, SerialBackend(), fake_trial, only=lambda t: "=2_" in t, **quiet
+    )
+    first = json.loads((out / "tiny" / "summary.json").read_text())["trials"]
+    assert [r["trial_id"] for r in first] == ["n_drones=2__seed=0", "n_drones=2__seed=1"]
+    second = run_sweep(
+        load_sweep(path), out, SerialBackend(), fake_trial, only=lambda t: "=3_" in t, **quiet
+    )
+    assert second.ran == ["n_drones=3__seed=0", "n_drones=3__seed=1"]
+    rows = json.loads((out / "tiny" / "summary.json").read_text())["trials"]
+    assert [r["trial_id"] for r in rows] == [  # the grid's order, not the order run
+        "n_drones=2__seed=0",
+        "n_drones=2__seed=1",
+        "n_drones=3__seed=0",
+        "n_drones=3__seed=1",
+    ]
+    with (out / "tiny" / "summary.csv").open() as fh:
+        assert len(list(csv.DictReader(fh))) == 4
