@@ -15,7 +15,7 @@ from pathlib import Path
 from dronesearch.cli.args import bounded_float, bounded_int
 from dronesearch.sweeps.backends import BACKENDS, make_backend
 from dronesearch.sweeps.spec import Sweep, load_sweep
-from dronesearch.sweeps.sweep import tasks_for, trial_state
+from dronesearch.sweeps.sweep import check_stale, stale_trials, tasks_for, trial_state
 
 EPILOG = """\
 A sweep file names a base config, a grid of key paths and values (cartesian product),
@@ -114,7 +114,8 @@ def print_plan(sweep: Sweep, out: Path, only: Callable[[str], bool] | None = Non
     """Print every trial with its state (new, done, failed, resume) and the grid."""
     sweep_dir = out / sweep.spec.name
     tasks = [t for t in tasks_for(sweep, sweep_dir) if only is None or only(t.trial_id)]
-    states = [trial_state(t) for t in tasks]
+    stale = stale_trials(tasks)
+    states = ["stale" if t.trial_id in stale else trial_state(t) for t in tasks]
     width = max((len(t.trial_id) for t in tasks), default=8)
     print(f"sweep {sweep.spec.name} -> {sweep_dir}: {len(tasks)} trials (all configs valid)")
     if sweep.spec.description:
@@ -128,3 +129,4 @@ def print_plan(sweep: Sweep, out: Path, only: Callable[[str], bool] | None = Non
         print(f"  {task.trial_id:<{width}}  {state}")
     counts = {s: states.count(s) for s in ("new", "resume", "failed", "done")}
     print("  " + ", ".join(f"{n} {s}" for s, n in counts.items()))
+    check_stale(tasks)  # a run would refuse these: so does the dry run, naming them

@@ -238,9 +238,9 @@ def _stop_on_signals(sweep_dir: Path) -> Iterator[None]:
             signal.signal(s, old)
 
 
-def check_stale(tasks: list[TrialTask]) -> None:
-    """Refuse to mix results: an existing trial folder must have been run with the same config."""
-    stale = []
+def stale_trials(tasks: list[TrialTask]) -> dict[str, str]:
+    """Trials whose existing folder was run with another config, with the first differences."""
+    stale = {}
     for task in tasks:
         old = records.read_json(task.trial_dir / TRIAL_FILE)
         if old is None:
@@ -251,12 +251,18 @@ def check_stale(tasks: list[TrialTask]) -> None:
         except ValueError:
             then = old.get("config") or {}
         if then != new:
-            diff = diff_key_paths(then, new)
-            stale.append(f"{task.trial_id} (differs in {', '.join(diff[:3]) or 'config'})")
+            stale[task.trial_id] = ", ".join(diff_key_paths(then, new)[:3]) or "config"
+    return stale
+
+
+def check_stale(tasks: list[TrialTask]) -> None:
+    """Refuse to mix results: an existing trial folder must have been run with the same config."""
+    stale = stale_trials(tasks)
     if stale:
+        listed = "; ".join(f"{t} (differs in {d})" for t, d in list(stale.items())[:5])
         raise UserError(
             f"{tasks[0].trial_dir.parent} holds trials run with another config: "
-            f"{'; '.join(stale[:5])}. Use another --out, or delete those trial folders."
+            f"{listed}. Use another --out, or delete those trial folders."
         )
 
 

@@ -311,6 +311,18 @@ def test_dry_run_lists_states_and_runs_nothing(tmp_path, capsys):
     assert "n_drones=3" not in text.split("trials (all configs valid)")[1]
 
 
+def test_dry_run_names_a_trial_run_with_another_config_and_exits_2(tmp_path, capsys):
+    path = write_sweep(tmp_path, TINY)
+    out = tmp_path / "out"
+    run_sweep(load_sweep(path), out, SerialBackend(), fake_trial, log=lambda _: None)
+    path.write_text(path.read_text().replace("total_steps: 100", "total_steps: 200"))
+    assert cli.main(["sweep", str(path), "--out", str(out), "--dry-run"]) == 2
+    captured = capsys.readouterr()
+    assert "n_drones=2__seed=0  stale" in captured.out and "0 done" in captured.out
+    assert "run with another config" in captured.err and "train.total_steps" in captured.err
+    assert "Traceback" not in captured.err
+
+
 def test_ray_missing_says_how_to_install(tmp_path, capsys, monkeypatch):
     monkeypatch.setitem(sys.modules, "ray", None)  # makes `import ray` raise ImportError
     path = write_sweep(tmp_path, TINY)
