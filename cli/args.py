@@ -66,3 +66,32 @@ def output_folder(text: str) -> Path:
     if path.exists() and not path.is_dir():
         raise argparse.ArgumentTypeError(f"{text} is a file; give a folder")
     return path
+
+
+def add_backend_args(parser: argparse.ArgumentParser, unit: str) -> None:
+    """``--backend``, ``--workers`` and ``--address``: where ``unit`` (trials, workers) run.
+
+    One definition for ``dronesearch sweep`` and ``dronesearch tune``, which run their
+    trials through the same backends (``sweeps.backends``).
+    """
+    from dronesearch.sweeps.backends import BACKENDS  # lazy: keeps this module import-light
+
+    parser.add_argument(
+        "--backend",
+        choices=BACKENDS,
+        default="local",
+        help=f"where {unit} run: local processes (default), ray (a local Ray instance or "
+        "--address), or serial (in this process, one at a time, for debugging)",
+    )
+    parser.add_argument(
+        "--workers",
+        type=bounded_int(1, 1024),
+        default=None,
+        help=f"{unit} in parallel on this machine, or the CPUs of a local Ray instance "
+        "(default: the number of cores)",
+    )
+    parser.add_argument(
+        "--address",
+        default=None,
+        help="Ray cluster address, e.g. ray://head:10001 or auto (default: start a local Ray)",
+    )

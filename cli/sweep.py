@@ -12,8 +12,8 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from dronesearch.cli.args import bounded_float, bounded_int
-from dronesearch.sweeps.backends import BACKENDS, make_backend
+from dronesearch.cli.args import add_backend_args, bounded_float
+from dronesearch.sweeps.backends import make_backend
 from dronesearch.sweeps.spec import Sweep, load_sweep
 from dronesearch.sweeps.sweep import check_stale, stale_trials, tasks_for, trial_state
 
@@ -35,25 +35,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("sweep", type=Path, help="sweep file (YAML)")
-    parser.add_argument(
-        "--backend",
-        choices=BACKENDS,
-        default="local",
-        help="where trials run: local process pool (default), ray, or serial (in this process, "
-        "for debugging)",
-    )
-    parser.add_argument(
-        "--workers",
-        type=bounded_int(1, 1024),
-        default=None,
-        help="parallel trials on this machine, or the CPUs of a local Ray instance "
-        "(default: the number of cores / --cpus-per-trial)",
-    )
-    parser.add_argument(
-        "--address",
-        default=None,
-        help="Ray cluster address, e.g. ray://head:10001 or auto (default: start a local Ray)",
-    )
+    add_backend_args(parser, "trials")
     parser.add_argument(
         "--cpus-per-trial",
         type=bounded_float(0.01, 1024.0),

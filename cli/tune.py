@@ -11,8 +11,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from dronesearch.experiment.errors import UserError
-from dronesearch.sweeps.backends import BACKENDS, default_workers
+from dronesearch.cli.args import add_backend_args, bounded_int
+from dronesearch.sweeps.backends import default_workers
 from dronesearch.sweeps.study_spec import CategoricalDist, FloatDist, IntDist, Study, load_study
 
 EPILOG = """\
@@ -21,7 +21,8 @@ float/int/categorical distribution), the number of trials, seeds, the objective'
 pruning and the sampler; see configs/studies/. The study folder OUT/<name>/ holds study.db
 (Optuna's SQLite storage), best.yaml (the best trial's config: dronesearch train best.yaml),
 trials.csv, summary.json, history.png, importances.png and trials/<number>__seed<s>/ run
-folders. Rerunning the same command resumes the study; a larger --trials extends it.
+folders. Rerunning the same command resumes the study; a larger --trials extends it. With
+--backend ray the study folder must be on a filesystem every node shares.
 """
 
 
@@ -34,31 +35,20 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("study", type=Path, help="study file (YAML)")
+    add_backend_args(parser, "trials")
     parser.add_argument(
-        "--workers",
-        type=int,
+        "--trials",
+        type=bounded_int(1, 100_000),
         default=None,
-        help="trials in parallel, one process each (default: the number of cores)",
+        help="complete or pruned trials to reach (default: the study file's trials; larger "
+        "than before continues a finished study)",
     )
-    parser.add_argument(
-        "--trials", type=int, default=None, help="complete or pruned trials to reach (default: "
-        "the study file's trials; larger than before continues a finished study)",
-    )  # fmt: skip
     parser.add_argument(
         "--out",
         type=Path,
         default=Path("runs/studies"),
         help="parent of the study folder (default: runs/studies/)",
     )
-    parser.add_argument(
-        "--backend",
-        choices=BACKENDS,
-        default="local",
-        help="where workers run: local processes (default), ray (a local Ray instance or "
-        "--address; the study folder must be on a filesystem all nodes share), or serial "
-        "(this process, one worker)",
-    )
-    parser.add_argument("--address", default=None, help="Ray cluster address (with --backend ray)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument(
         "--dry-run",
@@ -78,8 +68,6 @@ def main(argv: list[str], prog: str = "dronesearch tune") -> int:
     from dronesearch.sweeps.tune import run_study
 
     workers = args.workers if args.workers is not None else default_workers()
-    if workers < 1:
-        raise UserError(f"--workers must be at least 1, got {workers}")
     try:
         outcome = run_study(
             study, args.out, workers=workers, trials=args.trials, backend=args.backend,

@@ -272,7 +272,9 @@ def test_the_command_is_registered_and_refuses_bad_flags(tmp_path, capsys):
     assert cli.main(["tune", str(path), "--out", str(out), "--trials", "0", "--workers", "1"]) == 2
     assert cli.main(["tune", str(path), "--out", str(out), "--address", "auto"]) == 2
     err = capsys.readouterr().err
-    assert "--workers must be at least 1" in err and "--address is for --backend ray" in err
+    assert "argument --workers: must be in [1, 1024], got 0" in err
+    assert "argument --trials: must be in [1, 100000], got 0" in err
+    assert "--address is for --backend ray" in err
     assert "Traceback" not in err
 
 
