@@ -268,8 +268,10 @@ def test_the_command_is_registered_and_refuses_bad_flags(tmp_path, capsys):
     assert "tune" in cli.COMMANDS
     path = write_study(tmp_path)
     out = tmp_path / "studies"
-    assert cli.main(["tune", str(path), "--out", str(out), "--workers", "0"]) == 2
-    assert cli.main(["tune", str(path), "--out", str(out), "--trials", "0", "--workers", "1"]) == 2
+    for flags in (["--workers", "0"], ["--trials", "0", "--workers", "1"]):
+        with pytest.raises(SystemExit) as exit_:  # argparse's usage error
+            cli.main(["tune", str(path), "--out", str(out), *flags])
+        assert exit_.value.code == 2
     assert cli.main(["tune", str(path), "--out", str(out), "--address", "auto"]) == 2
     err = capsys.readouterr().err
     assert "argument --workers: must be in [1, 1024], got 0" in err
