@@ -106,6 +106,13 @@ class LearnerConfig(_Strict):
     2 (G - V) grad V / n, so the factor 2 is in both and ``sum`` multiplies the policy, value
     and entropy terms alike by n, the number of unmasked samples (``n_steps x n_worlds``
     without crashes): n times the gradient, before clipping. Logged losses stay means."""
+    batched_team: bool = True
+    """A2C with independent learners: run the drones' models as one batched network (one
+    forward for all drones in the rollout, one forward and one backward in the update;
+    ``agents.batched``). Each drone keeps its own parameters, optimizer, gradient clip and
+    saved zip, and the results equal the per-model path's (``tests/test_batched.py``); false
+    calls each model in turn (for debugging and comparison). PPO and ``sharing: shared``
+    always use the per-model path."""
     n_epochs: int = Field(10, ge=1, le=1000)
     """PPO only."""
     batch_size: int = Field(64, ge=1, le=1_000_000)

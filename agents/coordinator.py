@@ -57,11 +57,13 @@ from stable_baselines3.common.logger import KVWriter, Logger, TensorBoardOutputF
 from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 from stable_baselines3.common.utils import obs_as_tensor
 
+from dronesearch.agents.batched import BatchedTeam, ModelNonFiniteError, batchable
 from dronesearch.agents.config import LearnerConfig
 from dronesearch.agents.factory import make_model
 from dronesearch.agents.lockstep import (
     PrefixedWriter,
     ReturnNormalizer,
+    check_policy_is_finite,
     check_step,
     episode_dicts,
     global_rng_state,
@@ -78,32 +80,6 @@ from dronesearch.envs.vec_env import DroneVecEnv, LockstepWorld
 __all__ = ["Coordinator", "IterationResult", "NonFiniteError", "ReturnNormalizer"]
 
 STATE_VERSION = 1
-
-
-MAX_PARAMETER = 1e6
-"""A weight beyond this is a diverged network, even while its losses are finite (a learning
-rate of 1e30 gives finite losses and weights of 1e30, then NaN action probabilities)."""
-
-
-def check_policy_is_finite(model: OnPolicyAlgorithm) -> None:
-    """Raise ``NonFiniteError`` if an update left the policy unusable.
-
-    Losses are checked inside ``train()``; here the parameters (finite and below
-    ``MAX_PARAMETER``) and the action probabilities on the current observations, so that a
-    checkpoint is only ever written from a model that can still act.
-    """
-    with th.no_grad():
-        for name, param in model.policy.named_parameters():
-            if not bool(th.isfinite(param).all()) or float(param.abs().max()) > MAX_PARAMETER:
-                top = float(param.abs().max())
-                raise NonFiniteError(
-                    f"parameter {name} is non-finite or diverged (max |w| {top:.3g})"
-                )
-        obs = obs_as_tensor(model._last_obs, model.device)  # type: ignore[arg-type]
-        dist = model.policy.get_distribution(obs).distribution
-        probs = getattr(dist, "probs", None)
-        if probs is not None and not bool(th.isfinite(probs).all()):
-            raise NonFiniteError("action probabilities are not finite after the update")
 
 
 @dataclass
@@ -207,6 +183,7 @@ class Coordinator:
             total = self._total_timesteps(lrn)
             lrn.model._setup_learn(total, None, reset_num_timesteps=True, tb_log_name=lrn.name)
         self.models: list[OnPolicyAlgorithm] = [lrn.model for lrn in self._learners]
+        self.batched = self._batched_team()
         # The run's own generator states (SB3 samples actions from torch's global generator
         # and minibatches from numpy's): swapped in while the coordinator works and out again
         # afterwards, so other code in the process (an evaluation, a second coordinator) never
@@ -223,6 +200,17 @@ class Coordinator:
     def world_steps(self) -> int:
         """Joint steps of all worlds so far (ticks x n_worlds)."""
         return self.ticks * self.n_worlds
+
+    def _batched_team(self) -> BatchedTeam | None:
+        """The models as one batched network (``agents.batched``), or None.
+
+        Batched when the config asks for it and the models allow it (A2C, independent
+        learners); None: one call per model.
+        """
+        lc = self.learner
+        if not lc.batched_team or lc.sharing != "independent" or batchable(self.models):
+            return None
+        return BatchedTeam(self.models)
 
     def _total_timesteps(self, lrn: _Learner) -> int:
         if self.total_world_steps is None:
@@ -265,14 +253,21 @@ class Coordinator:
             self._rng = global_rng_state()
             set_global_rng_state(outside)
 
-    def _tick(self, episodes: list[dict[str, Any]]) -> None:
-        proposals = []
+    def _act(self) -> list[tuple[np.ndarray, th.Tensor, th.Tensor]]:
+        """Each model's (actions, values, log-probs) on its last observations."""
+        if self.batched is not None:
+            return self.batched.act([lrn.model._last_obs for lrn in self._learners])
+        out = []
         for lrn in self._learners:
-            policy = lrn.model.policy
             with th.no_grad():
                 obs = obs_as_tensor(lrn.model._last_obs, lrn.model.device)  # type: ignore[arg-type]
-                actions, values, log_probs = policy(obs)
-            a = actions.cpu().numpy()
+                actions, values, log_probs = lrn.model.policy(obs)
+            out.append((actions.cpu().numpy(), values, log_probs))
+        return out
+
+    def _tick(self, episodes: list[dict[str, Any]]) -> None:
+        proposals = []
+        for lrn, (a, values, log_probs) in zip(self._learners, self._act(), strict=True):
             mask = lrn.env.active  # operative at the start of the step: the transition counts
             lrn.env.step_async(a)
             proposals.append((a, values, log_probs, mask))
@@ -345,14 +340,19 @@ class Coordinator:
     def _update(self, names: list[str] | None) -> dict[str, float]:
         self.iteration += 1
         losses: dict[str, float] = {}
-        for lrn in self._learners:
-            if names is not None and lrn.name not in names:
-                continue
+        chosen = [lrn for lrn in self._learners if names is None or lrn.name in names]
+        batched = self.batched if len(chosen) == len(self._learners) else None
+        last_obs = [lrn.model._last_obs for lrn in chosen]
+        last = batched.values(last_obs) if batched is not None else None
+        for k, lrn in enumerate(chosen):
             model = lrn.model
-            with th.no_grad():
-                last_values = model.policy.predict_values(
-                    obs_as_tensor(model._last_obs, model.device)  # type: ignore[arg-type]
-                )
+            if last is not None:
+                last_values = last[k]
+            else:
+                with th.no_grad():
+                    last_values = model.policy.predict_values(
+                        obs_as_tensor(model._last_obs, model.device)  # type: ignore[arg-type]
+                    )
             model.rollout_buffer.compute_returns_and_advantage(
                 last_values=last_values,
                 dones=model._last_episode_starts,  # type: ignore[arg-type]
@@ -362,11 +362,22 @@ class Coordinator:
             model.ent_coef = self.learner.ent_coef_at(model._current_progress_remaining)
             if self.log_interval and self.iteration % self.log_interval == 0:
                 model.dump_logs(self.iteration)
+            if batched is not None:
+                continue  # every model trains at once below
             try:
                 model.train()
                 check_policy_is_finite(model)
             except NonFiniteError as exc:
                 raise NonFiniteError(f"{lrn.name} at tick {self.ticks}: {exc}") from exc
+        if batched is not None:
+            try:
+                batched.train()
+                batched.check_usable(last_obs)
+            except ModelNonFiniteError as exc:
+                name = chosen[exc.index].name
+                raise NonFiniteError(f"{name} at tick {self.ticks}: {exc}") from exc
+        for lrn in chosen:
+            model = lrn.model
             for key, value in model.logger.name_to_value.items():
                 if key.startswith("train/") and "loss" in key:
                     losses[f"{lrn.name}/{key}"] = float(value)

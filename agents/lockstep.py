@@ -1,8 +1,8 @@
 """Pieces of ``agents.coordinator`` that are not the loop itself.
 
 A running-return reward normaliser that skips masked slots, a TensorBoard writer prefixing
-each model's keys, a team of learned and fixed drones, generator-state helpers, and the
-per-step NaN/inf check.
+each model's keys, generator-state helpers, the per-step NaN/inf check, and the check that
+an update left a model able to act.
 """
 
 from __future__ import annotations
@@ -15,7 +15,9 @@ from typing import Any
 import numpy as np
 import torch as th
 from stable_baselines3.common.logger import KVWriter
+from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 from stable_baselines3.common.running_mean_std import RunningMeanStd
+from stable_baselines3.common.utils import obs_as_tensor
 
 from dronesearch.agents.masked import NonFiniteError
 from dronesearch.envs.core import EPISODE_KEYS, StepResult
@@ -130,3 +132,29 @@ def episode_dicts(res: StepResult, tick: int, n_worlds: int) -> list[dict[str, A
         d["drone_returns"] = [float(x) for x in ep["drone_returns"][j]]
         out.append(d)
     return out
+
+
+MAX_PARAMETER = 1e6
+"""A weight beyond this is a diverged network, even while its losses are finite (a learning
+rate of 1e30 gives finite losses and weights of 1e30, then NaN action probabilities)."""
+
+
+def check_policy_is_finite(model: OnPolicyAlgorithm) -> None:
+    """Raise ``NonFiniteError`` if an update left the policy unusable.
+
+    Losses are checked inside ``train()``; here the parameters (finite and below
+    ``MAX_PARAMETER``) and the action probabilities on the current observations, so that a
+    checkpoint is only ever written from a model that can still act.
+    """
+    with th.no_grad():
+        for name, param in model.policy.named_parameters():
+            if not bool(th.isfinite(param).all()) or float(param.abs().max()) > MAX_PARAMETER:
+                top = float(param.abs().max())
+                raise NonFiniteError(
+                    f"parameter {name} is non-finite or diverged (max |w| {top:.3g})"
+                )
+        obs = obs_as_tensor(model._last_obs, model.device)  # type: ignore[arg-type]
+        dist = model.policy.get_distribution(obs).distribution
+        probs = getattr(dist, "probs", None)
+        if probs is not None and not bool(th.isfinite(probs).all()):
+            raise NonFiniteError("action probabilities are not finite after the update")

@@ -189,16 +189,18 @@ def test_same_seed_same_run_other_seed_other_run():
     "kw",
     [
         {},
+        {"batched_team": False},
         {"algo": "PPO", "n_epochs": 2, "batch_size": 16},
         {"normalize_reward": True},
         {"optimizer": "adam"},  # Adam's moments travel in the SB3 zip
         {"optimizer": "sgd", "loss_reduction": "sum", "max_grad_norm": None, "learning_rate": 1e-5},
     ],
-    ids=["a2c", "ppo", "normalize", "adam", "sgd-sum-noclip"],
+    ids=["a2c", "a2c-per-model", "ppo", "normalize", "adam", "sgd-sum-noclip"],
 )
 def test_resume_is_exact(kw):
     lc = learner(**kw)
     full = Coordinator(WORLD, lc, n_worlds=4, seed=11)
+    assert (full.batched is not None) == (lc.algo == "A2C" and lc.batched_team)
     run(full, 3)
     state = pickle.loads(pickle.dumps(full.state_dict()))
     tail_full = run(full, 4)

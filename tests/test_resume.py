@@ -81,6 +81,7 @@ def test_interrupt_then_resume_equals_uninterrupted(
     reference: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     run_dir = tmp_path / "run"
+    assert load_config(SMOKE, SETS).learner.batched_team  # the batched team's path resumes
     interrupting = _interrupt_after(9)  # 9 x 32 = 288 world-steps: past the checkpoint at 224
     with pytest.raises(TrainingInterruptedError, match="--resume") as info:
         run_mod.train_run(
