@@ -3,10 +3,12 @@
 Why: the drones' networks are small (two 200-100 MLPs), so a per-model call costs more in
 Python, autograd and distribution objects than in arithmetic. ``BatchedTeam`` runs the N
 models of the independent learners as one: every layer's N weight matrices are one
-``(N, out, in)`` tensor, a layer of all N models is one ``torch.baddbmm`` over ``(N, B, in)``
-inputs, and the N losses are computed as one ``(N,)`` vector and summed for one
-``backward()``. The graphs of the models share nothing, so each model's gradient is the
-gradient of its own loss.
+``(N, out, in)`` tensor; in the rollout a layer of all N models is one ``torch.baddbmm`` over
+``(N, B, in)`` observations; in the update the N losses are one ``(N,)`` vector of one
+autograd graph, summed for one ``backward()``. The graphs of the models share nothing, so
+each model's gradient is the gradient of its own loss. (The update's layers run one model at
+a time inside that graph, ``F.linear`` as ``nn.Linear`` does: at ``n_steps x B`` rows the
+products dominate and one large ``baddbmm`` was no faster.)
 
 What stays per model: its SB3 model object, its ``nn.Parameter`` objects, its rollout buffer,
 its optimizer (state and step), its gradient clip, its logger and its saved zip. The trick
@@ -18,17 +20,17 @@ a saved zip holds its own model only (a view would save the whole stacked storag
 with stock ``stable_baselines3.A2C.load``.
 
 Exactness: every operation is the one SB3 and ``agents.masked.MaskedA2C.train`` make, in the
-same order, batched along a leading model axis. On torch 2.13's CPU kernels a ``baddbmm`` is
-bit-identical to the per-model ``addmm`` of ``nn.Linear``; a layer with one output (the value
-head) is not (torch computes that one as a matrix-vector product), so it stays one
-``nn.Linear`` call per model (so is a tiny layer, and the batch is probed per layer when the
-team is built). Actions are sampled as ``torch.multinomial`` samples one draw (an
-exponential race: ``argmax(probs / Exp(1))``), drawing the exponentials for all models in one
-call from the global generator in model order, which consumes it exactly as N calls do; the
-rollout minibatch permutations are drawn from numpy's global generator per model, in model
-order, by each model's own ``RolloutBuffer.get``. ``tests/test_batched.py`` checks actions,
-values, log-probabilities and parameters after several updates for equality with the
-per-model path.
+same order, batched along a leading model axis. A ``baddbmm`` equals the per-model
+``nn.Linear`` bit for bit where torch uses the same matrix kernel for both, which is not so
+for a layer with one output (the value head: a matrix-vector product for ``nn.Linear``) or a
+tiny one (a plain loop for ``baddbmm``); ``_bmm_matches`` probes each layer's shapes when the
+team is built, and a layer that would differ is one ``F.linear`` per model. Actions are
+sampled as ``torch.multinomial`` samples one draw (an exponential race: ``argmax(probs /
+Exp(1))``), the exponentials of all models in one call from torch's global generator, which
+consumes it exactly as N calls in model order do; the update's sample permutations are drawn
+from numpy's global generator per model, in model order, by each model's own
+``RolloutBuffer.get``. ``tests/test_batched.py`` checks actions, values, log-probabilities,
+parameters and optimizer states after several updates for equality with the per-model path.
 
 Scope: SB3's ``MlpPolicy`` for A2C with a ``Discrete`` action space, a flat ``Box``
 observation, separate actor and critic layers and the same architecture for every model

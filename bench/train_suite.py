@@ -1,22 +1,28 @@
 """``dronesearch bench --suite train``: training throughput of the independent learners.
 
-For 3 drones and 3 targets (the paper's world, ``paper,time`` features) and a
-``fast.yaml``-style learner (A2C, n_steps 32, separate 200-100 ReLU actor and critic), at
+For teams of 3 and 5 drones with 3 targets (the paper's world, ``paper,time`` features) and
+a ``fast.yaml``-style learner (A2C, n_steps 32, separate 200-100 ReLU actor and critic), at
 B = 1, 16 and 64 parallel worlds, it times
 
-* ``independent``: ``agents.coordinator.Coordinator.train_iteration()``, i.e. three SB3
-  models in lockstep, each with its own rollout buffer, update and optimizer (the method);
+* ``batched``: ``agents.coordinator.Coordinator.train_iteration()`` as configured by
+  default, i.e. one SB3 model per drone, each with its own rollout buffer, optimizer, clip
+  and zip, run as one batched network (``agents.batched``: one forward for the team in the
+  rollout, one forward and one backward in the update);
+* ``per_model``: the same with ``learner.batched_team: false`` (each model called in turn;
+  the same numbers, bit for bit);
 * ``sb3_reference``: one stock ``stable_baselines3.A2C.learn()`` over a ``TeamVecEnv`` of
-  3 x B single-drone slots of the same batched world, i.e. the cost of SB3 itself for the
+  N x B single-drone slots of the same batched world, i.e. the cost of SB3 itself for the
   same number of agent-transitions (one model, one update per rollout).
 
 and reports world-steps/s (joint steps of all worlds; one tick of B worlds = B world-steps)
-and agent-transitions/s (3 per world-step). For ``independent`` rows, ``paper_budget_s`` is
-the projected wall time of the paper's whole training budget (500 episodes x 900 steps =
-450k world-steps) and ``vs_reference`` its agent-transitions/s over the reference's at the
-same B. Each figure is the best of ``--repeat`` timings of at least ``--seconds`` (x4: one
-update is a coarse unit) after a warm-up, the two learners taking turns; other processes on
-the machine lower the figures.
+and agent-transitions/s (N per world-step). For the coordinator's rows, ``paper_budget_s``
+is the projected wall time of the paper's whole training budget (500 episodes x 900 steps =
+450k world-steps), ``vs_reference`` its rate over the reference's for the same team and B,
+and, for 5 drones, ``slowdown_vs_3`` how many times longer a world-step takes than with 3
+drones (issue 9 asks for at most 1.3). Each figure is the best of ``--repeat`` timings of at
+least ``--seconds`` (x4: one update is a coarse unit) after a warm-up, all six timers of a B
+taking turns, so that a change of machine load hits them alike; other processes on the
+machine lower the figures.
 ``--quick`` (one short timing at B = 1, 4) is a smoke test of the suite.
 """
 
@@ -41,15 +47,19 @@ from dronesearch.envs.vec_env import LockstepWorld
 
 TRAIN_WORLDS = (1, 16, 64)
 """Parallel worlds measured unless ``--worlds`` says otherwise."""
+TEAMS = (3, 5)
+"""Team sizes measured (the paper's 3 drones, and 5 for the cost of a larger team)."""
+LEARNERS = ("batched", "per_model", "sb3_reference")
+"""The rows of each team size and B, in this order."""
 PAPER_BUDGET_WORLD_STEPS = 500 * 900
 """The paper's training budget: 500 episodes of 900 steps."""
 SECONDS_FACTOR = 4.0
 """A timing lasts at least ``opts.seconds`` times this (an update is a coarse unit)."""
 
 
-def bench_world() -> WorldConfig:
-    """The paper's team and area, with the ``time`` feature as in ``fast.yaml``."""
-    return WorldConfig(n_drones=3, n_targets=3, observation={"features": ["paper", "time"]})
+def bench_world(n_drones: int = 3) -> WorldConfig:
+    """The paper's area and targets, with the ``time`` feature as in ``fast.yaml``."""
+    return WorldConfig(n_drones=n_drones, n_targets=3, observation={"features": ["paper", "time"]})
 
 
 def bench_learner() -> LearnerConfig:
@@ -66,7 +76,10 @@ Timer = Callable[[float], tuple[float, float]]
 def independent_timer(
     world: WorldConfig, learner: LearnerConfig, n_worlds: int, seed: int
 ) -> Timer:
-    """Times the coordinator's ``train_iteration`` (rollout + every model's update)."""
+    """Times the coordinator's ``train_iteration`` (rollout + every model's update).
+
+    ``learner.batched_team`` chooses the batched team or the per-model calls.
+    """
     coord = Coordinator(world, learner, n_worlds=n_worlds, seed=seed)
     coord.train_iteration()  # warm-up: first-call allocations
 
@@ -80,7 +93,7 @@ def independent_timer(
 
 
 def reference_timer(world: WorldConfig, learner: LearnerConfig, n_worlds: int, seed: int) -> Timer:
-    """Times one stock SB3 ``A2C.learn()`` over 3 x B single-drone slots of the same world."""
+    """Times one stock SB3 ``A2C.learn()`` over N x B single-drone slots of the same world."""
     joint = LockstepWorld(BatchedSearchWorld(world, n_worlds, seed=seed))
     env = TeamVecEnv(joint.views)
     model = A2C(
@@ -116,30 +129,38 @@ def best_rates(timers: list[Timer], opts: BenchOptions) -> list[float]:
 
 
 def run(opts: BenchOptions) -> list[dict[str, Any]]:
-    """The ``train`` suite: independent learners and the SB3 reference at each B."""
+    """The ``train`` suite: batched, per-model and SB3 reference, 3 and 5 drones, each B."""
     torch.set_num_threads(1)
     worlds = TRAIN_WORLDS if opts.worlds == DEFAULT_WORLDS else opts.worlds
-    world, learner = bench_world(), bench_learner()
-    n = world.n_drones
+    learner = bench_learner()
+    per_model = learner.model_copy(update={"batched_team": False})
     rows: list[dict[str, Any]] = []
     for b in worlds:
-        timers = [
-            independent_timer(world, learner, b, opts.seed),
-            reference_timer(world, learner, b, opts.seed),
-        ]
-        ind, ref = best_rates(timers, opts)
-        rows.append(
-            {
-                "bench": "train", "learner": "independent", "drones": n, "worlds": b,
-                "world_steps_per_s": round(ind), "agent_transitions_per_s": round(ind * n),
-                "paper_budget_s": round(PAPER_BUDGET_WORLD_STEPS / ind, 1),
-                "vs_reference": round(ind / ref, 3),
-            }
-        )  # fmt: skip
-        rows.append(
-            {
-                "bench": "train", "learner": "sb3_reference", "drones": n, "worlds": b,
-                "world_steps_per_s": round(ref), "agent_transitions_per_s": round(ref * n),
-            }
-        )  # fmt: skip
+        timers: list[Timer] = []
+        for n in TEAMS:
+            world = bench_world(n)
+            timers += [
+                independent_timer(world, learner, b, opts.seed),
+                independent_timer(world, per_model, b, opts.seed),
+                reference_timer(world, learner, b, opts.seed),
+            ]
+        rates = dict(
+            zip(
+                [(n, lrn) for n in TEAMS for lrn in LEARNERS], best_rates(timers, opts), strict=True
+            )
+        )
+        for n in TEAMS:
+            ref = rates[n, "sb3_reference"]
+            for lrn in LEARNERS:
+                rate = rates[n, lrn]
+                row: dict[str, Any] = {
+                    "bench": "train", "learner": lrn, "drones": n, "worlds": b,
+                    "world_steps_per_s": round(rate), "agent_transitions_per_s": round(rate * n),
+                }  # fmt: skip
+                if lrn != "sb3_reference":
+                    row["paper_budget_s"] = round(PAPER_BUDGET_WORLD_STEPS / rate, 1)
+                    row["vs_reference"] = round(rate / ref, 3)
+                    if n != TEAMS[0]:
+                        row["slowdown_vs_3"] = round(rates[TEAMS[0], lrn] / rate, 3)
+                rows.append(row)
     return rows

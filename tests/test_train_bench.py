@@ -18,32 +18,44 @@ QUICK = BenchOptions(seconds=0.02, repeat=1, worlds=(1, 2))
 
 def test_rows_are_consistent() -> None:
     rows = bench.run(QUICK)
-    assert [(r["learner"], r["worlds"]) for r in rows] == [
-        ("independent", 1), ("sb3_reference", 1), ("independent", 2), ("sb3_reference", 2),
-    ]  # fmt: skip
-    for ind, ref in zip(rows[::2], rows[1::2], strict=True):
-        for r in (ind, ref):
-            assert r["drones"] == 3 and r["world_steps_per_s"] > 0
-            assert r["agent_transitions_per_s"] == pytest.approx(3 * r["world_steps_per_s"], abs=3)
-        assert ind["vs_reference"] == pytest.approx(
-            ind["world_steps_per_s"] / ref["world_steps_per_s"], rel=0.01
+    assert [(r["learner"], r["drones"], r["worlds"]) for r in rows] == [
+        (lrn, n, b) for b in (1, 2) for n in (3, 5) for lrn in bench.LEARNERS
+    ]
+    by = {(r["learner"], r["drones"], r["worlds"]): r for r in rows}
+    for (lrn, n, b), r in by.items():
+        assert r["world_steps_per_s"] > 0
+        assert r["agent_transitions_per_s"] == pytest.approx(n * r["world_steps_per_s"], abs=n)
+        if lrn == "sb3_reference":
+            assert "vs_reference" not in r
+            continue
+        ref = by["sb3_reference", n, b]
+        assert r["vs_reference"] == pytest.approx(
+            r["world_steps_per_s"] / ref["world_steps_per_s"], rel=0.01
         )
-        assert ind["paper_budget_s"] == pytest.approx(
-            500 * 900 / ind["world_steps_per_s"], rel=0.01
-        )
+        assert r["paper_budget_s"] == pytest.approx(500 * 900 / r["world_steps_per_s"], rel=0.01)
+        if n == 5:
+            three = by[lrn, 3, b]["world_steps_per_s"]
+            assert r["slowdown_vs_3"] == pytest.approx(three / r["world_steps_per_s"], rel=0.01)
+        else:
+            assert "slowdown_vs_3" not in r
 
 
 def test_default_worlds_are_the_issue_s(monkeypatch: pytest.MonkeyPatch) -> None:
-    seen: list[int] = []
+    seen: list[tuple[int, int, bool | None]] = []
 
-    def fake_timer(world: object, learner: object, b: int, seed: int) -> bench.Timer:
-        seen.append(b)
-        return lambda seconds: (1.0, 1.0)
+    def fake(batched: bool | None):
+        def timer(world, learner, b: int, seed: int) -> bench.Timer:
+            seen.append((b, world.n_drones, learner.batched_team if batched is not None else None))
+            return lambda seconds: (1.0, 1.0)
 
-    monkeypatch.setattr(bench, "reference_timer", fake_timer)
-    monkeypatch.setattr(bench, "independent_timer", fake_timer)
+        return timer
+
+    monkeypatch.setattr(bench, "reference_timer", fake(None))
+    monkeypatch.setattr(bench, "independent_timer", fake(True))
     bench.run(BenchOptions(worlds=DEFAULT_WORLDS))
-    assert seen == [1, 1, 16, 16, 64, 64]
+    assert seen == [
+        (b, n, kind) for b in (1, 16, 64) for n in (3, 5) for kind in (True, False, None)
+    ]
 
 
 def test_cli_json() -> None:
@@ -54,6 +66,6 @@ def test_cli_json() -> None:
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
     assert out["suite"] == "train"
-    assert [(r["learner"], r["worlds"]) for r in out["results"]] == [
-        ("independent", 1), ("sb3_reference", 1), ("independent", 4), ("sb3_reference", 4),
-    ]  # fmt: skip
+    assert [(r["learner"], r["drones"], r["worlds"]) for r in out["results"]] == [
+        (lrn, n, b) for b in (1, 4) for n in (3, 5) for lrn in bench.LEARNERS
+    ]
