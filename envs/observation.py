@@ -221,12 +221,14 @@ class ObservationBuilder:
         d2 = dx * dx
         d2 += dy * dy
         d2 += coverage * self.far
-        nearest = np.argmin(d2, axis=2)[..., None]
-        vx = np.take_along_axis(dx, nearest, axis=2)[..., 0]
-        vy = np.take_along_axis(dy, nearest, axis=2)[..., 0]
+        cells = coverage.shape[2]
+        flat = np.argmin(d2, axis=2).ravel()  # nearest cell of each drone, then flat indices
+        flat += np.arange(0, flat.size * cells, cells)
+        vx = dx.reshape(-1)[flat].reshape(d2.shape[:2])
+        vy = dy.reshape(-1)[flat].reshape(d2.shape[:2])
         dist = np.sqrt(vx * vx + vy * vy)
         swept = np.count_nonzero(coverage, axis=2)
-        left = (swept < coverage.shape[2]) & (dist > 0)
+        left = (swept < cells) & (dist > 0)
         inv = np.where(left, 1 / np.maximum(dist, self.tiny), self.zero)
         out = np.empty((*pos.shape[:2], len(FRONTIER_FEATURES)), dtype=np.float32)
         np.multiply(vx, inv, out=out[..., 0])
