@@ -32,10 +32,11 @@ from dronesearch.train.run import train_run
 
 def _norm(modules: Iterable[th.nn.Module]) -> float:
     grads = [p.grad for m in modules for p in m.parameters() if p.grad is not None]
-    return float(th.sqrt(sum((g * g).sum() for g in grads))) if grads else 0.0
+    return math.sqrt(sum(float((g * g).sum()) for g in grads))
 
 
 def main(argv: list[str]) -> None:
+    """Train ``argv[0]`` with overrides ``argv[1:]`` and print the gradient-norm medians."""
     rows: list[dict[str, float]] = []
     clip = masked._MaskedSetup._clip_gradients
 
