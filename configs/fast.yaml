@@ -9,7 +9,12 @@
 #   docs/REPRODUCTION.md): learning rate 2.88e-3 decaying linearly to 0 over the budget,
 #   entropy weight 0.0128, GAE lambda 0.98, normalised advantages (the paper: lr 1e-4,
 #   entropy 0.001, no GAE);
-# - the `time` feature (battery left): each drone learns a time-keyed sweep;
+# - the `time` feature (battery left) and the `frontier` features (the direction and distance
+#   to the nearest cell of the drone's OWN coverage memory it has not swept yet, and the share
+#   it has swept): a drone can search closed-loop where its clock-keyed path left a gap.
+#   Own memory only: no drone sees another's (no communication), so this is still DA2C;
+#   with paper + time alone the greedy team misses a target in one episode of five
+#   (configs/ablations/fast_time_only.yaml, docs/REPRODUCTION.md);
 # - a budget of 6 M world-steps: under 5 minutes of training on this 2-core machine.
 name: fast
 seed: 0
@@ -21,7 +26,7 @@ world:
   n_targets: 3
   start: corner
   observation:
-    features: [paper, time]
+    features: [paper, time, frontier]
 learner:
   algo: A2C
   sharing: independent

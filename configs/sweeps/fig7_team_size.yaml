@@ -1,21 +1,18 @@
-# Fig. 7 of the paper: team sizes 2 to 6 drones, 3 targets, each team trained with the fast
-# settings and evaluated on 500 paired episodes (paper: 5 drones reach 1827; no gain past 5).
-# The paper does not say how many seeds. Session-sized: one seed and 5 M world-steps per
-# trial (about half of fast.yaml's budget); for a fuller run use seeds [0, 1, 2] and drop the
-# total_steps override. Expected runtime on 2 cores (--workers 2): about 30 minutes (more drones make
-# each world-step slower).
-#   dronesearch sweep configs/sweeps/fig7_team_size.yaml
+# Fig. 7 of the paper: team sizes 2 to 6 drones, 3 targets, each team trained with
+# configs/fast.yaml (its 6 M world-step budget for every team size: a larger team takes
+# longer per world-step) and evaluated on 500 paired episodes (paper: 5 drones reach 1827;
+# no gain past 5). Issue 9, goal 2 asks for every team size within 2% of the scripted sweep,
+# mean over 3 seeds. Expected runtime on 2 cores (--workers 2): 15 trials of 5-9 minutes,
+# about 60 minutes; `--only '*seed=0'` runs one seed of each in about 20.
+#   dronesearch sweep configs/sweeps/fig7_team_size.yaml --workers 2
 name: fig7_team_size
 description: "Fig. 7: team size 2..6 drones, 3 targets, 500 evaluation episodes"
-# The figures in docs/REPRODUCTION.md were measured with fast.yaml as it was before the
-# issue-9 study, kept as ablations/fast_untuned.yaml; a rerun with today's fast.yaml is pending.
-base: ../ablations/fast_untuned.yaml
+base: ../fast.yaml
 grid:
   world.n_drones: [2, 3, 4, 5, 6]
 overrides:
-  train.total_steps: 5000000
   world.n_targets: 3
-seeds: [0]
+seeds: [0, 1, 2]
 eval:
   episodes: 500
   policies: [learned, random, wall_avoiding, sweep]
