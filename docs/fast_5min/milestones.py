@@ -2,7 +2,8 @@
 
 For every trial of a sweep folder, the mean team return (and the share of episodes that found
 every target) over the last 500 training episodes that ended by 1 M, 2 M, ... world-steps,
-read from the trial's ``run/metrics.jsonl``.
+read from the trial's ``run/metrics.jsonl`` (the last mark counts when the run's last
+episode ended within 1% of it).
 
     python docs/fast_5min/milestones.py runs/sweeps/fast_5min
     python docs/fast_5min/milestones.py runs/sweeps/issue9_memory --window 500 --step 1000000
@@ -23,7 +24,8 @@ def milestones(metrics: Path, step: int, window: int) -> list[str]:
         return []
     out = []
     mark = step
-    while mark <= rows[-1]["world_steps"]:
+    end = rows[-1]["world_steps"] + step // 100  # a run's last episode ends just short of it
+    while mark <= end:
         last = [r for r in rows if r["world_steps"] <= mark][-window:]
         mean = sum(r["team_return"] for r in last) / len(last)
         found = sum(bool(r["success"]) for r in last) / len(last)
