@@ -24,6 +24,18 @@ from dronesearch.envs.core import N_ACTIONS, BatchedSearchWorld
 from dronesearch.envs.drone_search_v0 import parallel_env
 
 STEPS = 300
+PAPER_KEYS = (
+    "area_covered",
+    "crashes",
+    "drone_returns",
+    "localisation_error_m",
+    "steps",
+    "success",
+    "targets_found",
+    "team_return",
+    "world",
+)
+"""The episode statistics of the paper's world (new keys may be added beside them)."""
 SEEDS = (0, 1, 2)
 
 CORE_CASES: dict[str, dict] = {
@@ -77,8 +89,9 @@ def fingerprint_core(case: str) -> str:
             _feed(h, world.targets, world.found, world.estimates, world.t)
             _feed(h, res.obs, res.final_obs, res.rewards, res.shared, res.acted, res.crashed)
             _feed(h, res.terminated, res.truncated, world.team_return, world.drone_returns)
-            for key in sorted(res.episodes):
-                _feed(h, key.encode(), res.episodes[key])
+            if res.episodes:
+                for key in PAPER_KEYS:
+                    _feed(h, key.encode(), res.episodes[key])
         _feed(h, world.state(oracle=True))
     return h.hexdigest()
 
@@ -103,7 +116,8 @@ def fingerprint_pettingzoo() -> str:
                 _feed(h, a.encode(), obs[a], rew[a], term[a], trunc[a])
                 team = infos[a].get("team")
                 if team is not None:
-                    _feed(h, repr(sorted(team.items())).encode())
+                    old = sorted((k, team[k]) for k in PAPER_KEYS if k in team)
+                    _feed(h, repr(old).encode())
                 _feed(h, repr(infos[a].get("crashed")).encode())
             _feed(h, env.state())
     return h.hexdigest()
