@@ -29,7 +29,11 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog=prog, description=DESCRIPTION)
     p.add_argument("run_dir", nargs="?", type=Path, help="a run folder (from dronesearch train)")
     p.add_argument("--config", type=Path, help="evaluate the baselines of this YAML config")
-    add_set_argument(p, " (with --config)")
+    add_set_argument(
+        p,
+        "; with a run, only the dynamics beyond the paper (world.targets_motion, world.wind, "
+        "world.failures: a team trained in one world, evaluated in another), and --out",
+    )
     p.add_argument(
         "--policies",
         nargs="+",
@@ -79,8 +83,6 @@ def main(argv: list[str], prog: str = "dronesearch eval") -> int:
     args = build_parser(prog).parse_args(argv)
     if (args.run_dir is None) == (args.config is None):
         raise UserError("give a run folder (dronesearch eval RUN_DIR) or --config CONFIG, not both")
-    if args.run_dir is not None and args.overrides:
-        raise UserError("--set applies to --config; a run is evaluated with its own config")
     progress = not args.quiet
     if args.run_dir is not None:
         summary = evaluate_run(
@@ -92,6 +94,7 @@ def main(argv: list[str], prog: str = "dronesearch eval") -> int:
             out_dir=args.out,
             n_worlds=args.n_worlds,
             progress=progress,
+            world_overrides=args.overrides,
         )
     else:
         cfg = load_config(args.config, args.overrides)

@@ -8,15 +8,18 @@ out-of-range values are rejected when the config is built.
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictInt, field_validator, model_validator
 
 MAX_COVERAGE_CELLS = 100_000
 """Every world keeps a coverage grid per drone; beyond this it outgrows memory and time."""
 
-FeatureName = Literal["paper", "time", "coverage"]
+FeatureName = Literal["paper", "time", "coverage", "wind"]
 StartPattern = Literal["corner", "random", "edge"]
+TargetMotionModel = Literal["static", "random_walk", "bounce"]
+MAX_TARGET_SPEED_MPS = 100.0
+MAX_WIND_MPS = 100.0
 
 
 class _Strict(BaseModel):
@@ -69,7 +72,7 @@ class ObservationConfig(_Strict):
     features: list[FeatureName] = Field(
         default_factory=lambda: list[FeatureName](["paper"]), min_length=1
     )
-    """Feature groups, in order: ``paper``, ``time``, ``coverage``."""
+    """Feature groups, in order: ``paper``, ``time``, ``coverage``, ``wind``."""
     coverage_cell_m: float = Field(5.0, ge=0.5, le=1000.0)
     """Side of one cell of the coverage memory grid, metres (60 x 45 m -> 12 x 9 cells)."""
     wall_distance_cap_m: float = Field(10.0, gt=0.0, le=10_000.0)
@@ -80,6 +83,114 @@ class ObservationConfig(_Strict):
         if len(set(self.features)) != len(self.features):
             raise ValueError(f"features must not repeat, got {self.features}")
         return self
+
+
+class TargetMotionConfig(_Strict):
+    """How the targets move during an episode (beyond the paper: off, ``static``, by default).
+
+    A moving target keeps moving after it is found (it counts once) and is reflected at the
+    walls, so it never leaves the area.
+    """
+
+    model: TargetMotionModel = "static"
+    """``static`` (the paper), ``random_walk`` (every step a fresh uniformly random
+    direction) or ``bounce`` (a constant velocity in a random direction drawn at the reset,
+    reflected at the walls)."""
+    speed_mps: float = Field(0.0, ge=0.0, le=MAX_TARGET_SPEED_MPS)
+    """Speed of every target, m/s; must be > 0 for a moving model and 0 for ``static``."""
+
+    @model_validator(mode="after")
+    def _speed_fits_model(self) -> TargetMotionConfig:
+        if self.model == "static" and self.speed_mps != 0.0:
+            raise ValueError(
+                f"speed_mps = {self.speed_mps} needs a moving model: set model to "
+                "'random_walk' or 'bounce', or speed_mps to 0"
+            )
+        if self.model != "static" and self.speed_mps == 0.0:
+            raise ValueError(f"model {self.model!r} needs speed_mps > 0 (m/s)")
+        return self
+
+    @property
+    def enabled(self) -> bool:
+        """The targets move."""
+        return self.model != "static"
+
+
+class WindConfig(_Strict):
+    """A drift added to every operative drone's motion (beyond the paper: off by default).
+
+    The wind is the same for every drone of a world: ``velocity_mps`` plus, with
+    ``gust_std_mps`` > 0, a gust per world that follows an Ornstein-Uhlenbeck process (each
+    component stationary with that std and correlation time ``gust_time_constant_s``). A
+    hovering drone drifts too, so the wind can blow it out of the area. The observation
+    shows the wind only with the ``wind`` feature.
+    """
+
+    velocity_mps: tuple[float, float] = (0.0, 0.0)
+    """Mean wind (east, north), m/s; each component within +/- 100."""
+    gust_std_mps: float = Field(0.0, ge=0.0, le=MAX_WIND_MPS)
+    """Stationary std of each gust component, m/s (0: no gusts)."""
+    gust_time_constant_s: float = Field(10.0, gt=0.0, le=100_000.0)
+    """Correlation time of the gusts, seconds."""
+
+    @field_validator("velocity_mps", mode="before")
+    @classmethod
+    def _plain_numbers(cls, value: Any) -> Any:
+        pair = "a pair of numbers [east, north] in m/s is expected"
+        if isinstance(value, list | tuple):
+            if len(value) != 2:
+                raise ValueError(f"{pair}, got {len(value)} values")
+            if any(isinstance(v, bool) for v in value):
+                raise ValueError(f"{pair}, not booleans")
+        return value
+
+    @field_validator("velocity_mps")
+    @classmethod
+    def _bounded(cls, value: tuple[float, float]) -> tuple[float, float]:
+        if not all(abs(v) <= MAX_WIND_MPS for v in value):  # also refuses NaN
+            raise ValueError(f"each component must be within +/- {MAX_WIND_MPS} m/s")
+        return value
+
+    @property
+    def enabled(self) -> bool:
+        """Any wind blows."""
+        return self.gust_std_mps > 0.0 or any(v != 0.0 for v in self.velocity_mps)
+
+
+class ScheduledFailure(_Strict):
+    """Drone ``drone`` fails during its world's step number ``step`` (1 = the first step)."""
+
+    drone: StrictInt = Field(ge=0, le=63)
+    step: StrictInt = Field(ge=1, le=1_000_000)
+
+
+class FailureConfig(_Strict):
+    """Drones failing in flight (beyond the paper: off by default).
+
+    A failing drone flies its step, then goes down where it is: it is inoperative for the
+    rest of the episode as after a crash (no moves, no camera, reward 0 afterwards), but it
+    is counted as a failure, not a crash (``failed`` in the world, ``failures`` in the
+    episode statistics).
+    """
+
+    probability_per_step: float = Field(0.0, ge=0.0, le=1.0)
+    """Probability that an operative drone fails on one step, independently per drone."""
+    scheduled: list[ScheduledFailure] = Field(default_factory=list, max_length=64)
+    """Failures at given steps, e.g. ``[{drone: 0, step: 50}]``; one per drone at most."""
+    crash_penalty: bool = False
+    """Charge the failing drone ``reward.crash_penalty`` on the step it fails."""
+
+    @model_validator(mode="after")
+    def _one_per_drone(self) -> FailureConfig:
+        drones = [f.drone for f in self.scheduled]
+        if len(set(drones)) != len(drones):
+            raise ValueError(f"scheduled names a drone twice: {drones}")
+        return self
+
+    @property
+    def enabled(self) -> bool:
+        """Any drone may fail."""
+        return self.probability_per_step > 0.0 or bool(self.scheduled)
 
 
 class WorldConfig(_Strict):
@@ -96,7 +207,8 @@ class WorldConfig(_Strict):
     n_drones: int = Field(3, ge=1, le=64)
     """Team size."""
     n_targets: int = Field(3, ge=1, le=1024)
-    """Static targets, placed uniformly at random in the area every episode."""
+    """Targets, placed uniformly at random in the area every episode (static unless
+    ``targets_motion`` moves them)."""
     start: StartPattern = "corner"
     """Start pattern: ``corner`` (all drones together near the bottom-left corner, as the
     paper), ``random`` (uniform inside the margin), ``edge`` (spread along the south edge)."""
@@ -110,6 +222,24 @@ class WorldConfig(_Strict):
     camera: CameraConfig = Field(default_factory=CameraConfig)
     reward: RewardConfig = Field(default_factory=RewardConfig)
     observation: ObservationConfig = Field(default_factory=ObservationConfig)
+    targets_motion: TargetMotionConfig = Field(default_factory=TargetMotionConfig)
+    wind: WindConfig = Field(default_factory=WindConfig)
+    failures: FailureConfig = Field(default_factory=FailureConfig)
+
+    @model_validator(mode="after")
+    def _failures_fit_the_team(self) -> WorldConfig:
+        for i, f in enumerate(self.failures.scheduled):
+            if f.drone >= self.n_drones:
+                raise ValueError(
+                    f"failures.scheduled.{i}.drone = {f.drone}, but n_drones = {self.n_drones} "
+                    f"(drones 0..{self.n_drones - 1})"
+                )
+            if f.step > self.max_steps:
+                raise ValueError(
+                    f"failures.scheduled.{i}.step = {f.step} is beyond max_steps = "
+                    f"{self.max_steps}: the episode never gets there"
+                )
+        return self
 
     @model_validator(mode="after")
     def _area_fits_start(self) -> WorldConfig:
@@ -132,6 +262,11 @@ class WorldConfig(_Strict):
                 f"coverage cells (at most {MAX_COVERAGE_CELLS:,}): use larger cells"
             )
         return self
+
+    @property
+    def dynamic(self) -> bool:
+        """Any of the beyond-the-paper options (moving targets, wind, failures) is on."""
+        return self.targets_motion.enabled or self.wind.enabled or self.failures.enabled
 
     @property
     def grid_shape(self) -> tuple[int, int]:

@@ -19,6 +19,8 @@ open):
   rest of the episode: no moves, no camera, no step cost.
 * Episodes terminate when all targets are found or every drone is inoperative, and are
   truncated at ``max_steps``.
+* Beyond the paper, off by default: moving targets, wind and drone failures
+  (``envs.dynamics``; the core builds them only for an option that is on).
 
 Speed notes: the kinematic state is float32 (SIMD trigonometry is ~10x faster than float64,
 and float32 resolves 4 micrometres at 60 m); rewards and returns stay float64. The cos and
@@ -33,8 +35,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from dronesearch.envs.actions import ACTION_NAMES, N_ACTIONS, check_actions
 from dronesearch.envs.camera import CoverageStencil, Sector
 from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.dynamics import WorldDynamics
 from dronesearch.envs.observation import ObservationBuilder, observation_bounds
 from dronesearch.envs.results import EPISODE_KEYS, StepResult, episode_stats
 from dronesearch.envs.state import StateBuilder, state_bounds
@@ -50,8 +54,6 @@ __all__ = [
     "state_bounds",
 ]
 
-ACTION_NAMES = ("north", "east", "south", "west", "yaw_left", "yaw_right")
-N_ACTIONS = len(ACTION_NAMES)
 # Direction of motion of the four move actions, radians from east, counterclockwise.
 MOVE_DIRECTIONS = np.array([np.pi / 2, 0.0, -np.pi / 2, np.pi])
 FLOAT = np.float32
@@ -129,6 +131,9 @@ class BatchedSearchWorld:
         self._ones_n = np.ones(cfg.n_drones)
         self._observe = ObservationBuilder(cfg)
         self._state = StateBuilder(cfg)
+        self.dynamics = WorldDynamics(cfg, n_worlds) if cfg.dynamic else None
+        """Moving targets, wind, failures (``envs.dynamics``); None in the paper's world."""
+        self._wind = None if self.dynamics is None else self.dynamics.wind
         self._seed(seed)
         self._allocate()
         self.reset(seed=seed)
@@ -138,11 +143,14 @@ class BatchedSearchWorld:
         # Three streams: dynamics draws have a fixed size per step (noise, misdetection),
         # layouts only happen at resets, localisation noise only at detections. Keeping them
         # apart means one policy's detections never shift another policy's noise.
+        # A fourth child seeds the options of envs.dynamics (the first three are unchanged).
         seq = np.random.SeedSequence(seed)
-        dyn, layout, estimate = seq.spawn(3)
+        dyn, layout, estimate, events = seq.spawn(4)
         self.rng = np.random.Generator(np.random.PCG64(dyn))
         self.layout_rng = np.random.Generator(np.random.PCG64(layout))
         self.estimate_rng = np.random.Generator(np.random.PCG64(estimate))
+        if self.dynamics is not None:
+            self.dynamics.seed(events)
 
     def _allocate(self) -> None:
         b, n, k = self.n_worlds, self.n_drones, self.n_targets
@@ -163,6 +171,14 @@ class BatchedSearchWorld:
         self.team_return = np.zeros(b)
         self.drone_returns = np.zeros((b, n))
         self.crashes = np.zeros(b, dtype=np.int64)
+        self.failed = np.zeros((b, n), dtype=bool)
+        """(B, N) drone failed in flight this episode (inoperative, but not crashed)."""
+        self.failures = np.zeros(b, dtype=np.int64)
+        self.wind_mps = np.zeros((b, 2), dtype=FLOAT)
+        """(B, 2) the wind (east, north) of the last step, m/s; zero without ``wind``."""
+        moving = self.dynamics is not None and self.dynamics.motion is not None
+        self.targets_at_detection = np.full((b, k, 2), np.nan, dtype=FLOAT) if moving else None
+        """(B, T, 2) true target positions when they were found; None for static targets."""
         self.coverage: np.ndarray | None = None
         if self._stencil is not None:
             self.coverage = np.zeros((b, n, self._stencil.n_cells), dtype=bool)
@@ -223,6 +239,10 @@ class BatchedSearchWorld:
         self.team_return[idx] = 0.0
         self.drone_returns[idx] = 0.0
         self.crashes[idx] = 0
+        if self.targets_at_detection is not None:
+            self.targets_at_detection[idx] = np.nan
+        if self.dynamics is not None:
+            self.dynamics.reset(self, idx)
         if self.coverage is not None:
             self.coverage[idx] = False
             self._sweep_coverage(np.ones((m, n), dtype=bool), idx)
@@ -230,36 +250,7 @@ class BatchedSearchWorld:
     # ------------------------------------------------------------------------------- step
     def validate_actions(self, actions: np.ndarray) -> np.ndarray:
         """Check a (B, N) integer action array; raise ``ValueError`` naming the bad drone."""
-        a = np.asarray(actions)
-        if a.shape != (self.n_worlds, self.n_drones):
-            raise ValueError(
-                f"actions must have shape {(self.n_worlds, self.n_drones)} (worlds, drones), "
-                f"got {a.shape}"
-            )
-        # One reduction checks both ends: viewed as unsigned, negative integers are huge.
-        if a.dtype == np.int64 and a.view(np.uint64).max() < N_ACTIONS:
-            return a
-        if a.dtype.kind in "iu" and a.min() >= 0 and a.max() < N_ACTIONS:
-            return a
-        if a.dtype.kind in "iu":
-            bad = (a < 0) | (a >= N_ACTIONS)
-        elif a.dtype.kind == "f":
-            bad = ~np.isin(a, np.arange(N_ACTIONS))  # NaN, fractions and out-of-range values
-            if not bad.any():
-                return a.astype(np.int64)
-        elif a.dtype.kind == "O":  # e.g. a list mixing ints and None
-            ok = [isinstance(v, int | np.integer) and not isinstance(v, bool) for v in a.flat]
-            bad = ~np.reshape(ok, a.shape)
-            if not bad.any():
-                return self.validate_actions(a.astype(np.int64))
-        else:  # strings, booleans: every entry has the wrong type
-            bad = np.ones(a.shape, dtype=bool)
-        wi, di = (int(i) for i in np.argwhere(bad)[0])
-        value = a[wi, di, ...].item()  # a plain Python value, for a readable repr
-        raise ValueError(
-            f"action of drone_{di} in world {wi} is {value!r} (dtype {a.dtype}); allowed: "
-            f"integers 0..{N_ACTIONS - 1} ({', '.join(ACTION_NAMES)})"
-        )
+        return check_actions(actions, (self.n_worlds, self.n_drones))
 
     def step(self, actions: np.ndarray) -> StepResult:
         """Apply one joint action (B, N) to every world and return the outcome."""
@@ -275,6 +266,9 @@ class BatchedSearchWorld:
             self.operative &= ~crashed
             self.speed[crashed] = 0.0
             looking = acted & ~crashed
+        failed = None if self.dynamics is None else self.dynamics.step(self, live, looking)
+        if failed is not None:
+            looking = looking & ~failed
         newly = self._detect(looking)
         if self.coverage is not None:
             self._sweep_coverage(looking)
@@ -286,6 +280,9 @@ class BatchedSearchWorld:
         if any_crash:
             individual -= r.crash_penalty * crashed
             self.crashes += count(crashed).astype(np.int64)
+        if failed is not None:
+            individual -= self.dynamics.failures.penalty * failed  # type: ignore[union-attr]
+            self.failures += count(failed).astype(np.int64)
         self.team_return += individual @ self._ones_n
         if newly is None:
             shared, rewards = np.zeros(self.n_worlds), individual
@@ -300,13 +297,13 @@ class BatchedSearchWorld:
         terminated = np.zeros(self.n_worlds, dtype=bool)
         if newly is not None:
             terminated |= count(self.found) == self.n_targets
-        if any_crash:
+        if any_crash or failed is not None:
             terminated |= count(self.operative) == 0
         terminated &= live
         truncated = live & ~terminated & (self.t >= self.cfg.max_steps)
         final_obs = self._observe(self)
         result = StepResult(
-            final_obs, final_obs, rewards, shared, acted, crashed, terminated, truncated
+            final_obs, final_obs, rewards, shared, acted, crashed, terminated, truncated, failed
         )
         done = terminated | truncated
         if any_true(done):
@@ -345,6 +342,8 @@ class BatchedSearchWorld:
         # are exact and a drone flying along a wall does not drift out of the area.
         np.copyto(self.heading_cs, _ZERO, where=np.abs(self.heading_cs) < _SNAP)
         self.pos += (self.speed * self._dt)[..., None] * self.heading_cs.transpose(1, 2, 0)
+        if self._wind is not None:
+            self._wind.drift(self, acted)
         outside = (self.pos < _ZERO) | (self.pos > self._area)
         if not any_true(outside):
             return None
@@ -374,6 +373,8 @@ class BatchedSearchWorld:
         if not any_true(newly):
             return None
         self._estimate(newly, seen, dx, dy)
+        if self.targets_at_detection is not None:
+            self.targets_at_detection[newly] = self.targets[newly]
         self.found |= newly
         return newly
 

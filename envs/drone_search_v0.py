@@ -32,6 +32,7 @@ from dronesearch.envs.faces import (
     check_render_call,
     check_render_mode,
     fill_shared_docs,
+    lost_info,
     resolve_world_config,
     step_limit,
     team_stats,
@@ -241,9 +242,10 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
         terminated = {a: bool(over[i]) for a, i in pairs}
         truncated = dict.fromkeys(live, time_up)  # every drone in play, also a terminated one
         infos: dict[str, dict[str, Any]] = {a: {} for a in live}
+        lost = res.lost[0]
         for a, i in pairs:
-            if res.crashed[0, i]:
-                infos[a]["crashed"] = True
+            if lost[i]:
+                infos[a].update(lost_info(res, 0, i))
         if ended:
             stats = team_stats(res.episodes)
             for a, i in pairs:

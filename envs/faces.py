@@ -8,7 +8,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from dronesearch.envs.config import WorldConfig
-from dronesearch.envs.core import EPISODE_KEYS, N_ACTIONS
+from dronesearch.envs.core import EPISODE_KEYS, N_ACTIONS, StepResult
 
 RENDER_MODES = ["rgb_array", "human"]
 RENDER_FPS = 10
@@ -88,6 +88,13 @@ def check_action(agent: str, action: Any) -> int:
         f"action of {agent} must be an integer in [0, {N_ACTIONS - 1}], got {action!r}"
         f" (dtype {a.dtype}, shape {a.shape})"
     )
+
+
+def lost_info(res: StepResult, world: int | np.integer, drone: int) -> dict[str, bool]:
+    """The info of a drone lost on this step: ``{"crashed": True}`` or ``{"failed": True}``."""
+    if res.failed is not None and res.failed[world, drone]:
+        return {"failed": True}
+    return {"crashed": True}
 
 
 def team_stats(episodes: Mapping[str, np.ndarray], row: int = 0) -> dict[str, Any]:

@@ -23,7 +23,10 @@ index  name            min   max   meaning
 ``time`` adds one value, ``battery_left`` in [0, 1]: 1 - step / max_steps.
 ``coverage`` adds rows x cols values in {0, 1}, ``coverage_r{row}_c{col}`` (row 0 at the south
 wall, column 0 at the west wall): 1 if this drone's own camera has swept the cell's centre in
-this episode. The test ``tests/test_observation.py`` checks this table against the code.
+this episode. ``wind`` adds ``wind_east`` and ``wind_north`` in [-2, 2]: the wind blowing in
+the drone's world on the last step (``world.wind``: mean plus gust, m/s) / commanded speed,
+clipped; 0 without wind. The test ``tests/test_observation.py`` checks this table against
+the code.
 """
 
 from __future__ import annotations
@@ -57,6 +60,8 @@ class WorldArrays(Protocol):
     """(B,) steps taken in the episode."""
     coverage: np.ndarray | None
     """(B, N, cells) each drone's swept cells, if the ``coverage`` feature is on."""
+    wind_mps: np.ndarray
+    """(B, 2) the wind (east, north) of the last step, m/s."""
 
 
 KINEMATICS: tuple[tuple[str, float, float], ...] = (
@@ -110,6 +115,9 @@ def observation_layout(cfg: WorldConfig) -> list[FeatureSlot]:
             for r in range(rows):
                 for c in range(cols):
                     add(f"coverage_r{r}_c{c}", group, 0.0, 1.0)
+        elif group == "wind":
+            add("wind_east", group, -2.0, 2.0)
+            add("wind_north", group, -2.0, 2.0)
     return slots
 
 
@@ -171,6 +179,10 @@ class ObservationBuilder:
                 cells = world.coverage.shape[2]
                 out[..., i : i + cells] = world.coverage[sel]
                 i += cells
+            elif group == "wind":  # the same for every drone of a world
+                wind = np.clip(world.wind_mps[sel] * self.inv_speed, -self.two, self.two)
+                out[..., i : i + 2] = wind[:, None, :]
+                i += 2
         return out
 
     def _paper(self, world: WorldArrays, sel: slice | np.ndarray, pos: np.ndarray) -> np.ndarray:

@@ -15,6 +15,8 @@ EPISODE_KEYS = (
     "crashes",
     "area_covered",
     "localisation_error_m",
+    "failures",
+    "localisation_error_end_m",
 )
 
 
@@ -34,11 +36,13 @@ class StepResult:
     acted: np.ndarray
     """(B, N) drone was operative at the start of the step, so its transition counts."""
     crashed: np.ndarray
-    """(B, N) drone crashed on this step."""
+    """(B, N) drone crashed (left the area) on this step."""
     terminated: np.ndarray
     """(B,) all targets found or every drone inoperative."""
     truncated: np.ndarray
     """(B,) step limit reached (and not terminated)."""
+    failed: np.ndarray | None = None
+    """(B, N) drone failed in flight on this step (``world.failures``), or None if none did."""
     episodes: dict[str, np.ndarray] = field(default_factory=dict)
     """Statistics of the episodes that ended on this step, keyed by ``EPISODE_KEYS`` plus
     ``world`` (their world index) and ``drone_returns`` (E, N); empty if none ended."""
@@ -48,6 +52,11 @@ class StepResult:
         """(B,) the world's episode ended on this step."""
         return self.terminated | self.truncated
 
+    @property
+    def lost(self) -> np.ndarray:
+        """(B, N) drone became inoperative on this step: it crashed or it failed."""
+        return self.crashed if self.failed is None else self.crashed | self.failed
+
 
 def episode_stats(world: Any, idx: np.ndarray) -> dict[str, np.ndarray]:
     """Statistics of the episodes of ``world``'s worlds ``idx`` so far (a ``BatchedSearchWorld``).
@@ -55,10 +64,19 @@ def episode_stats(world: Any, idx: np.ndarray) -> dict[str, np.ndarray]:
     Keyed by ``EPISODE_KEYS`` plus ``world`` (the indices) and ``drone_returns`` (E, N).
     """
     found = world.found[idx]
-    err = np.linalg.norm(world.estimates[idx] - world.targets[idx], axis=-1).astype(np.float64)
     n_found = found.sum(axis=1)
-    with np.errstate(invalid="ignore"):
-        loc_err = np.where(n_found > 0, np.nansum(err, axis=1) / np.maximum(n_found, 1), np.nan)
+
+    def mean_error(truth: np.ndarray) -> np.ndarray:
+        """Mean distance of the found targets' estimates from ``truth`` (E, T, 2), m."""
+        err = np.linalg.norm(world.estimates[idx] - truth, axis=-1).astype(np.float64)
+        with np.errstate(invalid="ignore"):
+            return np.where(n_found > 0, np.nansum(err, axis=1) / np.maximum(n_found, 1), np.nan)
+
+    # The error at detection and against the true position at the end of the episode: the
+    # same for static targets, apart for moving ones (``targets_at_detection``).
+    loc_err_end = mean_error(world.targets[idx])
+    at_detection = getattr(world, "targets_at_detection", None)
+    loc_err = loc_err_end if at_detection is None else mean_error(at_detection[idx])
     covered = (
         world.coverage[idx].any(axis=1).mean(axis=1)
         if world.coverage is not None
@@ -73,5 +91,7 @@ def episode_stats(world: Any, idx: np.ndarray) -> dict[str, np.ndarray]:
         "crashes": world.crashes[idx].copy(),
         "area_covered": covered,
         "localisation_error_m": loc_err,
+        "failures": world.failures[idx].copy(),
+        "localisation_error_end_m": loc_err_end,
         "drone_returns": world.drone_returns[idx].copy(),
     }

@@ -17,6 +17,7 @@ from dronesearch.envs.faces import (
     check_action,
     check_render_mode,
     fill_shared_docs,
+    lost_info,
     resolve_teammates,
     resolve_world_config,
     team_stats,
@@ -183,12 +184,10 @@ class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
         res = self.world.step(joint)
         self._obs = res.obs
         self._start = np.zeros(1, dtype=bool)
-        crashed = bool(res.crashed[0, self.drone])
-        terminated = crashed or bool(res.terminated[0])
+        lost = bool(res.lost[0, self.drone])  # crashed or failed
+        terminated = lost or bool(res.terminated[0])
         truncated = bool(self.world.t[0] >= self.cfg.max_steps)
-        info: dict[str, Any] = {}
-        if crashed:
-            info["crashed"] = True
+        info: dict[str, Any] = lost_info(res, 0, self.drone) if lost else {}
         if res.episodes:
             info["team"] = team_stats(res.episodes)
         if self.render_mode == "human":

@@ -51,6 +51,7 @@ from gymnasium import spaces
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvStepReturn
 
 from dronesearch.envs.core import N_ACTIONS, BatchedSearchWorld, StepResult
+from dronesearch.envs.faces import lost_info
 from dronesearch.envs.vec_slots import call_world_method, get_world_attr, set_world_attr
 
 TeammatePolicy = Callable[[np.ndarray, np.ndarray], np.ndarray]
@@ -315,7 +316,7 @@ class DroneVecEnv(VecEnv):
     def _masked_step(self, res: StepResult) -> VecEnvStepReturn:
         """``masked=True``: the crash ends the drone's episode; a silent done at the reset."""
         i = self.drone
-        acted, crashed, done = res.acted[:, i], res.crashed[:, i], res.done
+        acted, crashed, done = res.acted[:, i], res.lost[:, i], res.done  # crashed or failed
         rewards = res.rewards[:, i]
         self._ep_return += rewards
         self._ep_length += acted
@@ -339,7 +340,7 @@ class DroneVecEnv(VecEnv):
     def _absorbing_step(self, res: StepResult) -> VecEnvStepReturn:
         """``masked=False``: a crashed drone is absorbed (zeros, reward 0) until its world ends."""
         i = self.drone
-        acted, crashed, done = res.acted[:, i], res.crashed[:, i], res.done
+        acted, crashed, done = res.acted[:, i], res.lost[:, i], res.done  # crashed or failed
         rewards = res.rewards[:, i]
         self._ep_return += rewards
         self._ep_length += 1
@@ -349,7 +350,7 @@ class DroneVecEnv(VecEnv):
         obs[dead] = 0.0
         infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
         for b in np.nonzero(crashed & ~done)[0]:
-            infos[b] = {"crashed": True}
+            infos[b] = lost_info(res, b, i)
         for b in np.nonzero(done)[0]:
             infos[b] = {
                 "terminal_observation": (
@@ -359,7 +360,7 @@ class DroneVecEnv(VecEnv):
                 "episode": {"r": float(self._ep_return[b]), "l": int(self._ep_length[b]), "t": 0.0},
             }
             if crashed[b]:
-                infos[b]["crashed"] = True
+                infos[b].update(lost_info(res, b, i))
         self._ep_return[done] = 0.0
         self._ep_length[done] = 0
         return obs, rewards.astype(np.float32), done.copy(), infos

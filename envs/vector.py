@@ -37,7 +37,12 @@ from gymnasium.vector.utils import batch_space
 
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import N_ACTIONS, BatchedSearchWorld
-from dronesearch.envs.faces import resolve_teammates, resolve_world_config, team_stats
+from dronesearch.envs.faces import (
+    lost_info,
+    resolve_teammates,
+    resolve_world_config,
+    team_stats,
+)
 from dronesearch.envs.single_drone import RandomTeammate
 
 if TYPE_CHECKING:  # envs.vec_env imports SB3 (and torch); this env must not need them
@@ -163,7 +168,7 @@ class DroneSearchVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         ep = res.episodes
         if ep:
             steps[ep["world"]] = ep["steps"]
-        crashed = res.crashed[:, d]
+        crashed = res.lost[:, d]  # crashed or failed
         terminated = crashed | res.terminated
         truncated = steps >= self.limit
         ended = terminated | truncated
@@ -177,9 +182,7 @@ class DroneSearchVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         if ended.any():
             team_row = {int(w): j for j, w in enumerate(ep.get("world", ()))}
             for w in np.flatnonzero(ended).tolist():
-                info: dict[str, Any] = {}
-                if crashed[w]:
-                    info["crashed"] = True
+                info: dict[str, Any] = lost_info(res, w, d) if crashed[w] else {}
                 if w in team_row:
                     info["team"] = team_stats(ep, team_row[w])
                 final = {"final_obs": res.final_obs[w, d].copy(), "final_info": info}

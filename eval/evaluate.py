@@ -21,8 +21,12 @@ from dronesearch.eval.paper import paper_figures
 from dronesearch.eval.policies import build_teams, check_policies, single_torch_thread
 from dronesearch.eval.stats import compare, summarize
 from dronesearch.experiment import records, rundir
-from dronesearch.experiment.config import ExperimentConfig
+from dronesearch.experiment.config import ExperimentConfig, apply_override, validate_config
 from dronesearch.experiment.errors import UserError
+
+RUN_WORLD_OPTIONS = ("world.targets_motion", "world.wind", "world.failures")
+"""The sections ``--set`` may change when a trained run is evaluated (``evaluate_run``): the
+dynamics beyond the paper, which leave the team's observation and action spaces as they were."""
 
 
 def evaluate_config(
@@ -36,6 +40,7 @@ def evaluate_config(
     run_dir: Path | None = None,
     n_worlds: int | None = None,
     progress: bool = False,
+    world_overrides: list[str] | None = None,
 ) -> dict[str, Any]:
     """Play every policy on the same episodes and summarise; write files if ``out_dir``.
 
@@ -68,6 +73,8 @@ def evaluate_config(
     summary = summarize_all(cfg, per_episode, seed, deterministic, n_worlds, timing)
     if run_dir is not None:
         summary["run_dir"] = str(run_dir)
+    if world_overrides:
+        summary["world_overrides"] = list(world_overrides)
     if out_dir is not None:
         write_outputs(out_dir, summary, per_episode, cfg.world)
         summary["out_dir"] = str(out_dir)
@@ -123,12 +130,25 @@ def evaluate_run(
     out_dir: Path | None = None,
     n_worlds: int | None = None,
     progress: bool = False,
+    world_overrides: list[str] | None = None,
 ) -> dict[str, Any]:
-    """Evaluate a run folder's learned team and baselines; writes ``RUN/eval/`` by default."""
+    """Evaluate a run folder's learned team and baselines; writes ``RUN/eval/`` by default.
+
+    ``world_overrides`` (``key.path=value``, under ``RUN_WORLD_OPTIONS`` only) evaluate the
+    team in a changed world, e.g. with wind it never trained in; the results then need an
+    ``out_dir`` of their own (``RUN/eval/`` is the evaluation in the run's own world).
+    """
     run_dir = Path(run_dir)
     cfg = rundir.read_config(run_dir)
+    if world_overrides:
+        cfg = changed_world(cfg, world_overrides, f"{run_dir / rundir.CONFIG}")
+        if write and out_dir is None:
+            raise UserError(
+                "--set changes the run's world: give --out for these results "
+                f"({run_dir / rundir.EVAL} is the evaluation in the run's own world)"
+            )
     target = (out_dir or run_dir / rundir.EVAL) if write else None
-    return evaluate_config(
+    summary = evaluate_config(
         cfg,
         policies,
         episodes,
@@ -138,4 +158,26 @@ def evaluate_run(
         run_dir=run_dir,
         n_worlds=n_worlds,
         progress=progress,
+        world_overrides=world_overrides,
     )
+    return summary
+
+
+def changed_world(cfg: ExperimentConfig, overrides: list[str], source: str) -> ExperimentConfig:
+    """A run's config with ``--set`` overrides of its world's dynamics, validated.
+
+    :raises UserError: an override outside ``RUN_WORLD_OPTIONS`` (it could change the
+        spaces the models were trained on) or an invalid value (``ConfigError``).
+    """
+    for item in overrides:
+        key = item.split("=", 1)[0].strip()
+        if not any(key == p or key.startswith(p + ".") for p in RUN_WORLD_OPTIONS):
+            raise UserError(
+                f"--set {item!r}: a trained run is evaluated in its own world except for "
+                f"the dynamics beyond the paper; allowed keys: {', '.join(RUN_WORLD_OPTIONS)} "
+                "and their fields"
+            )
+    data = cfg.to_dict()
+    for item in overrides:
+        apply_override(data, item)
+    return validate_config(data, source=f"{source} with --set")

@@ -13,7 +13,7 @@ def format_table(summary: dict[str, Any]) -> str:
     w = max([14, *(len(name) for name in summary["policies"])])
     head = (
         f"{'policy':<{w}} {'return mean ± std':>19} {'95% CI':>20} {'paper':>9} {'success':>8} "
-        f"{'targets':>7} {'steps*':>7} {'crashes':>7} {'area':>6} {'loc.err':>7}"
+        f"{'targets':>7} {'steps*':>7} {'crashes':>7} {'failed':>6} {'area':>6} {'loc.err':>7}"
     )
     lines = [head, "-" * len(head)]
     for name, s in summary["policies"].items():
@@ -23,14 +23,15 @@ def format_table(summary: dict[str, Any]) -> str:
             f"{name:<{w}} {r['mean']:>9.1f} ± {_num(r['std'], 7, 1)} "
             f"{'[' + format(r['ci_low'], '.1f') + ', ' + format(r['ci_high'], '.1f') + ']':>20} "
             f"{_num(paper.get(name), 9, 2)} {s['success_rate']:>8.1%} {s['targets_found']:>7.2f} "
-            f"{_num(steps, 7, 1)} {s['crashes_per_episode']:>7.3f} {s['area_covered']:>6.1%} "
+            f"{_num(steps, 7, 1)} {s['crashes_per_episode']:>7.3f} "
+            f"{_num(s.get('failures_per_episode'), 6, 3)} {s['area_covered']:>6.1%} "
             f"{_num(s['localisation_error_m'], 7, 2)}"
         )
     lines.append(
         f"{summary['episodes']} paired episodes per policy, seed {summary['seed']}, "
         f"{'greedy' if summary['deterministic'] else 'sampled'} learned actions. "
-        "steps* = steps to find all targets (successes only); area = team coverage of the "
-        "grid cells; loc.err in m."
+        "steps* = steps to find all targets (successes only); failed = drones failed in "
+        "flight (world.failures); area = team coverage of the grid cells; loc.err in m."
     )
     if paper:
         lines.append("paper = Yehoshua et al., section VI (wall_avoiding = 'collision-free').")

@@ -143,4 +143,13 @@ def summarize(episodes: dict[str, np.ndarray]) -> dict[str, Any]:
         "crashes_per_episode": mean_ci(episodes["crashes"])["mean"],
         "area_covered": mean_ci(episodes["area_covered"])["mean"],
         "localisation_error_m": mean_ci(episodes["localisation_error_m"])["mean"],
+        # Beyond the paper (envs.dynamics): drones lost in flight, counted apart from crashes;
+        # the estimates against the moving targets' true positions at the episode's end.
+        "failures_per_episode": _mean_of(episodes, "failures"),
+        "localisation_error_end_m": _mean_of(episodes, "localisation_error_end_m"),
     }
+
+
+def _mean_of(episodes: dict[str, np.ndarray], key: str) -> float:
+    """The mean of an episode key, NaN if the episodes do not have it (older results)."""
+    return mean_ci(episodes[key])["mean"] if key in episodes else float("nan")

@@ -255,8 +255,12 @@ def _allowed_keys(loc: list[str]) -> list[str]:
     """Field names of the config section at ``loc`` (for "did you mean" hints)."""
     model: type[BaseModel] = ExperimentConfig
     for part in loc:
+        if part.isdigit():  # an item of a list of sections (world.failures.scheduled.0)
+            continue
         field = model.model_fields.get(part)
         ann = getattr(field, "annotation", None) if field else None
+        if typing.get_origin(ann) is list:
+            ann = typing.get_args(ann)[0]
         if not (isinstance(ann, type) and issubclass(ann, BaseModel)):
             return []
         model = ann

@@ -92,3 +92,29 @@ def test_bounds_are_float32_and_hold_for_a_crashed_drone():
     assert w.obs_low.dtype == np.float32 and w.obs_high.dtype == np.float32
     assert np.all(r.obs >= w.obs_low) and np.all(r.obs <= w.obs_high)
     assert r.obs[0, 0, 0] == 0.0 and r.obs[0, 0, 7] == 0.0  # shown on the wall it crossed
+
+
+def test_wind_feature_shows_the_wind_over_the_commanded_speed():
+    cfg = WorldConfig(
+        observation={"features": ["paper", "wind"]},
+        wind={"velocity_mps": [0.3, -0.1], "gust_std_mps": 0.2, "gust_time_constant_s": 5.0},
+    )
+    layout = observation_layout(cfg)
+    assert [(s.name, s.low, s.high) for s in layout[12:]] == [
+        ("wind_east", -2.0, 2.0),
+        ("wind_north", -2.0, 2.0),
+    ]
+    assert "``wind_east`` and ``wind_north`` in [-2, 2]" in observation.__doc__
+    w = BatchedSearchWorld(cfg, 4, seed=0)
+    obs = w.reset(seed=0)
+    for _ in range(3):
+        assert np.allclose(obs[..., 12:], w.wind_mps[:, None, :] / cfg.speed_mps)
+        assert not np.allclose(w.wind_mps, [0.3, -0.1])  # the gusts blow
+        obs = w.step(np.full((4, 3), 4)).obs
+
+
+def test_wind_feature_is_zero_without_wind_and_the_paper_layout_is_unchanged_with_wind():
+    calm = BatchedSearchWorld(WorldConfig(observation={"features": ["wind"]}), 2, seed=0)
+    assert np.array_equal(calm.reset(seed=0), np.zeros((2, 3, 2), dtype=np.float32))
+    windy = WorldConfig(wind={"velocity_mps": [0.5, 0.0]})
+    assert observation_layout(windy) == observation_layout(WorldConfig())

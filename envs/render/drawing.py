@@ -1,11 +1,13 @@
 """Draw a frame of the search world in the paper's legend.
 
-Legend (as the figures of Yehoshua et al.): a flying drone is a green cross, an inoperative
-one a black square; its camera footprint is a semi-transparent yellow sector (field of view
-and range around the yaw); a blue arrow shows its direction and speed of motion; targets are
-blue circles until the team detects them, then red; the area boundary is a black frame. An
-optional overlay shades the cells the team's cameras have swept, and an optional text line
-under the area shows the step, targets found and team return. North is up.
+Legend (as the figures of Yehoshua et al.): a flying drone is a green cross, a crashed one
+(it left the area) a black square, one that failed in flight an orange X; its camera
+footprint is a semi-transparent yellow sector (field of view and range around the yaw); a
+blue arrow shows its direction and speed of motion; targets are blue circles until the team
+detects them, then red, moving ones with a light blue trail of their last steps; a purple
+arrow in the north-east corner shows the wind (with its speed); the area boundary is a black
+frame. An optional overlay shades the cells the team's cameras have swept, and an optional
+text line under the area shows the step, targets found and team return. North is up.
 
 Frames are drawn with Pillow (about a millisecond each at the default scale), so recording
 an episode costs little next to stepping it.
@@ -35,6 +37,9 @@ RED = (230, 0, 0)
 YELLOW_RGBA = (255, 215, 0, 110)
 COVERAGE_RGBA = (120, 120, 120, 60)
 ARROW = (30, 90, 230)
+ORANGE = (255, 130, 0)
+TRAIL = (140, 190, 255)
+WIND = (130, 0, 170)
 
 _PAD_PX = 12
 
@@ -134,6 +139,16 @@ def render_world(
     x1, y1 = px(cfg.area_width_m, 0.0)
     draw.rectangle((x0, y0, x1, y1), outline=BLACK, width=2)
 
+    motion = None if world.dynamics is None else world.dynamics.motion
+    if motion is not None:
+        trail = motion.trail_of(world, index)  # (L, T, 2), oldest first
+        for k in range(world.n_targets):
+            if len(trail) > 1:
+                points = [px(float(x), float(y)) for x, y in trail[:, k]]
+                draw.line(points, fill=TRAIL, width=max(1, round(unit / 3)))
+    if cfg.wind.enabled:
+        _wind(draw, world.wind_mps[index], px(cfg.area_width_m, cfg.area_height_m), s, unit)
+
     target_r = max(3.0, unit)
     for (tx, ty), found in zip(world.targets[index], world.found[index], strict=True):
         cx, cy = px(tx, ty)
@@ -145,7 +160,12 @@ def render_world(
     mark = max(4.0, 1.2 * unit)
     for i in range(world.n_drones):
         cx, cy = px(*pos[i])
-        if not operative[i]:
+        if world.failed[index, i]:  # failed in flight: an orange X
+            w = max(2, round(unit / 2))
+            draw.line((cx - mark, cy - mark, cx + mark, cy + mark), fill=ORANGE, width=w)
+            draw.line((cx - mark, cy + mark, cx + mark, cy - mark), fill=ORANGE, width=w)
+            continue
+        if not operative[i]:  # crashed: a black square on the wall it crossed
             draw.rectangle((cx - mark, cy - mark, cx + mark, cy + mark), fill=BLACK)
             continue
         speed = float(world.speed[index, i])
@@ -162,6 +182,25 @@ def render_world(
             font = _font(font_px)
         draw.text((_PAD_PX, height - text_h + 2), caption, fill=BLACK, font=font)
     return np.asarray(base, dtype=np.uint8)
+
+
+def _wind(
+    draw: ImageDraw.ImageDraw,
+    wind_mps: np.ndarray,
+    corner: tuple[float, float],
+    scale_px_per_m: float,
+    unit: float,
+) -> None:
+    """The wind as an arrow (10 s of drift, at most 10 m) and its speed, near ``corner``."""
+    speed = float(np.hypot(*wind_mps))
+    font = _font(max(8, min(14, round(2.5 * unit))))
+    origin = (corner[0] - 14 * unit, corner[1] + 6 * unit)
+    if speed > 1e-6:
+        length = max(6.0, min(10.0, 10.0 * speed) * scale_px_per_m)
+        angle = math.atan2(float(wind_mps[1]), float(wind_mps[0]))
+        _arrow(draw, origin, angle, length, WIND)
+    label = f"wind {speed:.2f} m/s"
+    draw.text((origin[0] - 6 * unit, corner[1] + unit), label, fill=WIND, font=font)
 
 
 def _arrow(
