@@ -164,6 +164,91 @@ RANGES = [
 ]
 CASES += RANGES
 
+# The world options beyond the paper (issue 13): units in the names, bounds, clear rules.
+BEYOND = [  # braces doubled: the rows go through str.format
+    (
+        "targets-speed-static",
+        ["train", SMOKE, "--set", "world.targets_motion.speed_mps=0.2"],
+        "world.targets_motion: speed_mps = 0.2 needs a moving model",
+    ),
+    (
+        "targets-model",
+        ["train", SMOKE, "--set", "world.targets_motion.model=teleport"],
+        "'static', 'random_walk' or 'bounce'",
+    ),
+    (
+        "targets-speed-huge",
+        ["train", SMOKE, "--set", "world.targets_motion={{model: bounce, speed_mps: 1000}}"],
+        "world.targets_motion.speed_mps: 1000 is not allowed",
+    ),
+    (
+        "wind-one-number",
+        ["train", SMOKE, "--set", "world.wind.velocity_mps=0.3"],
+        "world.wind.velocity_mps: 0.3",
+    ),
+    (
+        "wind-three-numbers",
+        ["eval", "--config", SMOKE, "--set", "world.wind.velocity_mps=[1, 2, 3]"],
+        "a pair of numbers [east, north] in m/s is expected, got 3 values",
+    ),
+    (
+        "wind-bool",
+        ["train", SMOKE, "--set", "world.wind.velocity_mps=[true, 0]"],
+        "not booleans",
+    ),
+    (
+        "wind-gust-negative",
+        ["train", SMOKE, "--set", "world.wind.gust_std_mps=-0.1"],
+        "world.wind.gust_std_mps: -0.1",
+    ),
+    (
+        "wind-time-constant-zero",
+        ["train", SMOKE, "--set", "world.wind.gust_time_constant_s=0"],
+        "world.wind.gust_time_constant_s: 0",
+    ),
+    (
+        "failure-probability",
+        ["train", SMOKE, "--set", "world.failures.probability_per_step=1.5"],
+        "world.failures.probability_per_step: 1.5",
+    ),
+    (
+        "failure-unknown-drone",
+        ["train", SMOKE, "--set", "world.failures.scheduled=[{{drone: 7, step: 50}}]"],
+        "failures.scheduled.0.drone = 7, but n_drones",
+    ),
+    (
+        "failure-step-beyond",
+        ["train", SMOKE, "--set", "world.failures.scheduled=[{{drone: 0, step: 99999}}]"],
+        "beyond max_steps",
+    ),
+    (
+        "failure-step-bool",
+        ["train", SMOKE, "--set", "world.failures.scheduled=[{{drone: 0, step: true}}]"],
+        "world.failures.scheduled.0.step: True",
+    ),
+    (
+        "failure-misspelt",
+        ["train", SMOKE, "--set", "world.failures.scheduled=[{{drone: 0, stp: 5}}]"],
+        "did you mean 'step'",
+    ),
+    (
+        "failure-penalty",
+        ["train", SMOKE, "--set", "world.failures.crash_penalty=sometimes"],
+        "world.failures.crash_penalty: 'sometimes'",
+    ),
+    (
+        "failure-twice",
+        [
+            "train",
+            SMOKE,
+            "--set",
+            "world.failures.scheduled=[{{drone: 0, step: 5}}, {{drone: 0, step: 9}}]",
+        ],
+        "scheduled names a drone twice",
+    ),
+]
+CASES += BEYOND
+
 
 def _files(folder: Path) -> dict[str, bytes]:
     return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}

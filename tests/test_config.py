@@ -145,3 +145,17 @@ def test_paper_config_keeps_its_resolved_learner():
         0.5,
     )
     assert (lc.reward_scale, lc.policy_kwargs.ortho_init) == (1.0, True)
+
+
+def test_the_world_options_beyond_the_paper_load_from_yaml(tmp_path):
+    path = tmp_path / "c.yaml"
+    path.write_text(
+        "world:\n"
+        "  targets_motion: {model: bounce, speed_mps: 0.2}\n"
+        "  wind: {velocity_mps: [0.3, 0], gust_std_mps: 0.1, gust_time_constant_s: 20}\n"
+        "  failures: {scheduled: [{drone: 0, step: 50}], crash_penalty: true}\n"
+    )
+    w = load_config(path).world
+    assert w.dynamic and w.targets_motion.enabled and w.wind.enabled and w.failures.enabled
+    assert w.wind.velocity_mps == (0.3, 0.0) and w.failures.scheduled[0].step == 50
+    assert not WorldConfig().dynamic

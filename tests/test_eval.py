@@ -247,3 +247,35 @@ def test_cli_subprocess_good_and_bad(smoke_run, tmp_path):
     )
     assert bad.returncode == 2 and "not a run folder" in bad.stderr
     assert "Traceback" not in bad.stderr
+
+
+# ------------------------------------------------- a trained run in a changed world (issue 13)
+def test_a_run_is_evaluated_in_a_changed_world_only_with_its_own_out(smoke_run, tmp_path):
+    base = evaluate_run(smoke_run, episodes=6, write=False, n_worlds=3)
+    fail = ["world.failures.scheduled=[{drone: 0, step: 5}]"]
+    changed = evaluate_run(
+        smoke_run, episodes=6, out_dir=tmp_path / "fail", n_worlds=3, world_overrides=fail
+    )
+    assert changed["world_overrides"] == fail and "world_overrides" not in base
+    for name, s in changed["policies"].items():
+        assert base["policies"][name]["failures_per_episode"] == 0.0
+        assert 0.0 < s["failures_per_episode"] <= 1.0, name  # unless drone 0 crashed before 5
+    header = (tmp_path / "fail" / "episodes.csv").read_text().splitlines()[0]
+    assert "failures" in header and "localisation_error_end_m" in header
+    with pytest.raises(UserError, match="give --out"):
+        evaluate_run(smoke_run, episodes=2, world_overrides=fail)
+    with pytest.raises(UserError, match=r"allowed keys: world\.targets_motion"):
+        evaluate_run(smoke_run, episodes=2, write=False, world_overrides=["world.n_drones=2"])
+    with pytest.raises(UserError, match=r"world\.wind\.gust_std_mps: -1"):
+        evaluate_run(
+            smoke_run, episodes=2, write=False, world_overrides=["world.wind.gust_std_mps=-1"]
+        )
+
+
+def test_cli_evaluates_a_run_with_wind(smoke_run, tmp_path, capsys):
+    out = tmp_path / "wind"
+    argv = [str(smoke_run), "--episodes", "3", "--set", "world.wind.velocity_mps=[0.3, 0]"]
+    assert run_command("eval", [*argv, "--out", str(out), "--quiet"]) == 0
+    assert "failed" in capsys.readouterr().out and (out / "eval.json").is_file()
+    assert run_command("eval", argv) == 2
+    assert "give --out" in capsys.readouterr().err
