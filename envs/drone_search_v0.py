@@ -80,8 +80,9 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
 
     ## Episode End
     For one drone:
-    1. Termination: it leaves the area (crash), ``infos[agent]["crashed"]`` True. It leaves
-       ``agents`` for good.
+    1. Termination: it leaves the area (crash), ``infos[agent]["crashed"]`` True, or it fails
+       in flight (``world.failures``, off by default), ``infos[agent]["failed"]`` True. It
+       leaves ``agents`` for good.
     2. Termination: the team has found every target.
     3. Termination: every drone has crashed.
     4. Truncation: the episode reaches ``max_steps`` (900) steps. On that step every drone
@@ -99,7 +100,8 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
 
     When the episode ends, every drone in ``agents`` gets ``infos[agent]["team"]``: the
     team's ``team_return``, ``targets_found``, ``success``, ``steps``, ``crashes``,
-    ``area_covered`` (NaN unless coverage is tracked) and ``localisation_error_m``, and
+    ``area_covered`` (NaN unless coverage is tracked), ``localisation_error_m``, ``failures``
+    and ``localisation_error_end_m`` (``envs.results``), and
     ``infos[agent]["drone_return"]``. ``agents`` is then empty until ``reset``.
 
     ## Arguments
@@ -121,7 +123,9 @@ class DroneSearchParallelEnv(ParallelEnv[str, np.ndarray, int]):
     env's own ``render_mode``.
 
     ## Version History
-    * v0: initial version (paper's world, ``paper``/``time``/``coverage`` features).
+    * v0: initial version (paper's world, ``paper``/``time``/``coverage`` features); world
+      options beyond the paper, off by default: ``targets_motion``, ``wind`` (and the ``wind``
+      feature), ``failures``.
     """
 
     metadata: dict[str, Any] = {  # noqa: RUF012 (PettingZoo's convention: a class attribute)

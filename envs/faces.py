@@ -135,7 +135,8 @@ SHARED_DOCS = {
     | 11    | found_fraction | 0.0  | 1.0 | targets the team has found / targets        |
 
     The ``time`` feature adds ``battery_left`` in [0, 1]; ``coverage`` adds the drone's own
-    swept-cell grid (rows x cols values in {0, 1}). ``envs.observation.observation_layout``
+    swept-cell grid (rows x cols values in {0, 1}); ``wind`` adds ``wind_east`` and
+    ``wind_north`` (the wind / commanded speed, in [-2, 2]). ``envs.observation.observation_layout``
     lists every index of any configuration.""",
     "starting_state": """\
 Targets are placed uniformly at random in the area. The drones start together about 3 m

@@ -80,7 +80,8 @@ class SingleDroneEnv(gym.Env[np.ndarray, np.int64]):
     {starting_state}
 
     ## Episode End
-    1. Termination: the controlled drone leaves the area (crash), ``info["crashed"]`` True.
+    1. Termination: the controlled drone leaves the area (crash), ``info["crashed"]`` True,
+       or fails in flight (``world.failures``, off by default), ``info["failed"]`` True.
     2. Termination: the team has found every target.
     3. Termination: every drone has crashed.
     4. Truncation: the episode reaches ``max_steps`` (900) steps; on that step the drone is

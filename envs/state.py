@@ -17,7 +17,7 @@ drone_{i}_motion_sin  -1    1     sin of the direction of motion
 drone_{i}_speed       0     2     speed / commanded speed
 drone_{i}_yaw_cos     -1    1     cos of the camera yaw
 drone_{i}_yaw_sin     -1    1     sin of the camera yaw
-drone_{i}_operative   0     1     1 until the drone crashes, then 0
+drone_{i}_operative   0     1     1 until the drone crashes (or fails), then 0
 found_{k}             0     1     target k has been found
 time_left             0     1     1 - step / max_steps (the observation's ``battery_left``)
 target_{k}_x          0     1     target k's east position / area width (``oracle`` only)
@@ -39,7 +39,7 @@ class StateArrays(WorldArrays, Protocol):
     """The world arrays the state is built from: the observation's plus two more."""
 
     operative: np.ndarray
-    """(B, N) drone has not crashed."""
+    """(B, N) drone has not crashed (nor failed, with ``world.failures``)."""
     targets: np.ndarray
     """(B, T, 2) target positions, m."""
 
