@@ -99,7 +99,8 @@ class _FakeCoordinator:
         eps = [
             {"team_return": float(self.rng.normal()), "targets_found": 1, "success": True,
              "steps": int(self.rng.integers(1, 60)), "crashes": 0, "area_covered": 0.5,
-             "localisation_error_m": 0.0, "tick": self.ticks, "world": 0,
+             "localisation_error_m": 0.0, "failures": 0, "localisation_error_end_m": 0.0,
+             "tick": self.ticks, "world": 0,
              "drone_returns": [0.0] * self.n_drones}
             for _ in range(int(self.rng.integers(0, 3)))
         ]  # fmt: skip
