@@ -2,14 +2,17 @@
 
 Reads the robustness evaluations (``ROBUST/<condition>/seed<k>/eval.json``: the headline
 fast.yaml teams, trained in the static paper world, evaluated with ``dronesearch eval RUN
---set ...``) and the teams trained in a dynamic world (``SWEEPS/beyond_<option>/trials/
-seed=<k>/run/eval/eval.json``), prints the markdown tables and draws ``docs/beyond/*.png``.
+--set ...``), the teams trained in a dynamic world (``SWEEPS/beyond_<option>/trials/
+seed=<k>/run/eval/eval.json``) and those teams evaluated at every strength of their option
+(``SWEEPS/beyond_cross/<option>/<condition>/seed<k>/eval.json``), prints the markdown tables
+and draws ``docs/beyond/returns_by_strength.png``.
 
     python docs/beyond/summarize.py /work/expsweeps/beyond_robust /work/expsweeps
 """
 
 from __future__ import annotations
 
+import csv
 import json
 import sys
 from pathlib import Path
@@ -20,8 +23,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from dronesearch.eval.stats import compare
+
 OPTIONS = {
-    "failures": (
+    "failure": (
         "Drone failures",
         [
             ("static", "none"),
@@ -77,6 +82,32 @@ def per_seed(evals: list[dict | None], policy: str, key: str) -> list[float]:
     return out
 
 
+def returns(folder: Path, policy: str) -> np.ndarray | None:
+    """Per-episode team returns of one policy from an evaluation's episodes.csv."""
+    path = folder / "episodes.csv"
+    if not path.is_file():
+        return None
+    with path.open() as f:
+        rows = [r for r in csv.DictReader(f) if r["policy"] == policy]
+    return np.array([float(r["team_return"]) for r in rows])
+
+
+def verdicts(pairs: list[tuple[np.ndarray | None, np.ndarray | None]]) -> str:
+    """Per seed, learned minus sweep on the same 500 episodes, with a verdict.
+
+    ``+`` / ``-``: learned better / worse by the paired bootstrap CI and the Wilcoxon test
+    together (``eval.stats.compare``); ``=`` otherwise.
+    """
+    out = []
+    for a, b in pairs:
+        if a is None or b is None:
+            continue
+        c = compare(a, b, seed=12345)
+        sign = "+" if c["a_better"] else "-" if c["b_better"] else "="
+        out.append(f"{c['mean_diff']:+.0f}{sign}")
+    return " ".join(out) or "-"
+
+
 def cell(values: list[float], fmt: str = ".0f") -> str:
     """Mean over seeds, with the spread (min..max) when there are several."""
     if not values:
@@ -90,7 +121,7 @@ def cell(values: list[float], fmt: str = ".0f") -> str:
 def main(robust: Path, sweeps: Path, out: Path) -> None:
     """Print the tables, draw the figure."""
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), constrained_layout=True)
-    for ax, (_option, (title, conditions, trained_at, sweep)) in zip(
+    for ax, (option, (title, conditions, trained_at, sweep)) in zip(
         axes, OPTIONS.items(), strict=True
     ):
         trained = [
@@ -99,11 +130,12 @@ def main(robust: Path, sweeps: Path, out: Path) -> None:
         ]
         print(f"\n### {title}\n")
         print(
-            "| world | learned, trained static | learned, trained in it | sweep | "
-            "wall_avoiding | random | success: static-trained / trained-in / sweep | "
-            "crashes / failures per ep. (static-trained) |"
+            f"| world | learned, trained static | learned, trained at {trained_at} | sweep | "
+            "wall_avoiding | random | success: static-trained / dynamic-trained / sweep | "
+            "crashes / failures per ep. (static-trained) | learned - sweep per seed: "
+            "static-trained; dynamic-trained |"
         )
-        print("|---|---:|---:|---:|---:|---:|---:|---:|")
+        print("|---|---:|---:|---:|---:|---:|---:|---:|---|")
         xs = np.arange(len(conditions))
         for policy, style in zip(POLICIES, ("o-", "s--", "^:", "v:"), strict=True):
             means = []
@@ -113,20 +145,17 @@ def main(robust: Path, sweeps: Path, out: Path) -> None:
                 means.append(np.mean(vals) if vals else np.nan)
             label = "learned (trained static)" if policy == "learned" else policy
             ax.plot(xs, means, style, label=label)
+        cross_means = []
         for i, (cond, name) in enumerate(conditions):
             evals = [load(robust / cond / f"seed{k}" / "eval.json") for k in SEEDS]
-            tr = trained if cond == trained_at else []
+            cross = sweeps / "beyond_cross" / option / cond
+            tr = [load(cross / f"seed{k}" / "eval.json") for k in SEEDS]
+            if cond == trained_at and not any(tr):
+                tr = trained  # the sweep's own evaluation: the same episodes
             tr_ret = per_seed(tr, "learned", "return")
-            if tr_ret:
-                ax.errorbar(
-                    [i],
-                    [np.mean(tr_ret)],
-                    yerr=[[np.mean(tr_ret) - min(tr_ret)], [max(tr_ret) - np.mean(tr_ret)]],
-                    fmt="*",
-                    ms=14,
-                    color="crimson",
-                    label=f"learned, trained in it ({len(tr_ret)} seeds)",
-                )
+            cross_means.append(np.mean(tr_ret) if tr_ret else np.nan)
+            if cond == trained_at and tr_ret:
+                ax.plot([i], [np.mean(tr_ret)], "*", ms=16, color="crimson", label="trained here")
             success = " / ".join(
                 cell([100 * v for v in per_seed(e, p, "success_rate")], ".0f")
                 for e, p in ((evals, "learned"), (tr, "learned"), (evals, "sweep"))
@@ -135,12 +164,26 @@ def main(robust: Path, sweeps: Path, out: Path) -> None:
                 f"{cell(per_seed(evals, 'learned', 'crashes_per_episode'), '.2f')} / "
                 f"{cell(per_seed(evals, 'learned', 'failures_per_episode'), '.2f')}"
             )
+            folders = [robust / cond / f"seed{k}" for k in SEEDS]
+            sweep_ret = [returns(f, "sweep") for f in folders]
+            if cond == trained_at and not (cross / "seed0").is_dir():
+                tr_dirs = [sweeps / sweep / "trials" / f"seed={k}" / "run" / "eval" for k in SEEDS]
+            else:
+                tr_dirs = [cross / f"seed{k}" for k in SEEDS]
+            static_v = verdicts(
+                [(returns(f, "learned"), b) for f, b in zip(folders, sweep_ret, strict=True)]
+            )
+            dyn_v = verdicts(
+                [(returns(f, "learned"), b) for f, b in zip(tr_dirs, sweep_ret, strict=True)]
+            )
             print(
                 f"| {name} | {cell(per_seed(evals, 'learned', 'return'))} | {cell(tr_ret)} | "
                 f"{cell(per_seed(evals, 'sweep', 'return'))} | "
                 f"{cell(per_seed(evals, 'wall_avoiding', 'return'))} | "
-                f"{cell(per_seed(evals, 'random', 'return'))} | {success} % | {lost} |"
+                f"{cell(per_seed(evals, 'random', 'return'))} | {success} % | {lost} | "
+                f"{static_v}; {dyn_v} |"
             )
+        ax.plot(xs, cross_means, "D-", color="crimson", label="learned (trained dynamic)")
         ax.set_xticks(xs, [name for _, name in conditions], rotation=20, fontsize=8)
         ax.set_title(title)
         ax.set_ylabel("team return (mean of 3 seeds, 500 ep. each)")
