@@ -250,7 +250,10 @@ class BatchedSearchWorld:
     # ------------------------------------------------------------------------------- step
     def validate_actions(self, actions: np.ndarray) -> np.ndarray:
         """Check a (B, N) integer action array; raise ``ValueError`` naming the bad drone."""
-        return check_actions(actions, (self.n_worlds, self.n_drones))
+        a, shape = np.asarray(actions), (self.n_worlds, self.n_drones)
+        if a.shape == shape and a.dtype == np.int64 and a.view(np.uint64).max() < N_ACTIONS:
+            return a  # the common case, inline: a call fewer per step (``check_actions``)
+        return check_actions(a, shape)
 
     def step(self, actions: np.ndarray) -> StepResult:
         """Apply one joint action (B, N) to every world and return the outcome."""
