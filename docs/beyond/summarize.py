@@ -22,6 +22,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from PIL import Image
 
 from dronesearch.eval.stats import compare
 
@@ -192,8 +193,11 @@ def main(robust: Path, sweeps: Path, out: Path) -> None:
     handles, labels = axes[2].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=5, fontsize=8, bbox_to_anchor=(0.5, -0.1))
     out.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out / "returns_by_strength.png", dpi=72, bbox_inches="tight")
-    print(f"\nwrote {out / 'returns_by_strength.png'}")
+    path = out / "returns_by_strength.png"
+    fig.savefig(path, dpi=72, bbox_inches="tight")
+    # A 64-colour palette keeps the committed file at a few tens of kB.
+    Image.open(path).convert("RGB").quantize(64).save(path, optimize=True)
+    print(f"\nwrote {path}")
 
 
 if __name__ == "__main__":
