@@ -8,7 +8,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from dronesearch.envs.config import WorldConfig
-from dronesearch.envs.core import EPISODE_KEYS, N_ACTIONS
+from dronesearch.envs.core import EPISODE_KEYS, N_ACTIONS, StepResult
 
 RENDER_MODES = ["rgb_array", "human"]
 RENDER_FPS = 10
@@ -90,6 +90,13 @@ def check_action(agent: str, action: Any) -> int:
     )
 
 
+def lost_info(res: StepResult, world: int | np.integer, drone: int) -> dict[str, bool]:
+    """The info of a drone lost on this step: ``{"crashed": True}`` or ``{"failed": True}``."""
+    if res.failed is not None and res.failed[world, drone]:
+        return {"failed": True}
+    return {"crashed": True}
+
+
 def team_stats(episodes: Mapping[str, np.ndarray], row: int = 0) -> dict[str, Any]:
     """Plain-Python team statistics of one ended episode (``envs.core.EPISODE_KEYS``)."""
     return {key: episodes[key][row].item() for key in EPISODE_KEYS}
@@ -128,7 +135,8 @@ SHARED_DOCS = {
     | 11    | found_fraction | 0.0  | 1.0 | targets the team has found / targets        |
 
     The ``time`` feature adds ``battery_left`` in [0, 1]; ``coverage`` adds the drone's own
-    swept-cell grid (rows x cols values in {0, 1}). ``envs.observation.observation_layout``
+    swept-cell grid (rows x cols values in {0, 1}); ``wind`` adds ``wind_east`` and
+    ``wind_north`` (the wind / commanded speed, in [-2, 2]). ``envs.observation.observation_layout``
     lists every index of any configuration.""",
     "starting_state": """\
 Targets are placed uniformly at random in the area. The drones start together about 3 m

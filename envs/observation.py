@@ -27,8 +27,10 @@ this episode. ``frontier`` adds four values from the same memory, for a policy t
 closed-loop: ``frontier_cos`` and ``frontier_sin`` (in [-1, 1]), the direction from the drone
 to the centre of the nearest cell its own camera has not swept; ``frontier_distance`` (in
 [0, 1]), that distance over the area's diagonal; ``swept_fraction`` (in [0, 1]), the share of
-cells it has swept. With every cell swept the first three are 0. The test
-``tests/test_observation.py`` checks this table against the code.
+cells it has swept. With every cell swept the first three are 0.
+``wind`` adds ``wind_east`` and ``wind_north`` in [-2, 2]: the wind blowing in the drone's
+world on the last step (``world.wind``: mean plus gust, m/s) / commanded speed, clipped; 0
+without wind. The test ``tests/test_observation.py`` checks this table against the code.
 """
 
 from __future__ import annotations
@@ -63,6 +65,8 @@ class WorldArrays(Protocol):
     """(B,) steps taken in the episode."""
     coverage: np.ndarray | None
     """(B, N, cells) each drone's swept cells, if ``coverage`` or ``frontier`` is on."""
+    wind_mps: np.ndarray
+    """(B, 2) the wind (east, north) of the last step, m/s."""
 
 
 KINEMATICS: tuple[tuple[str, float, float], ...] = (
@@ -136,6 +140,9 @@ def observation_layout(cfg: WorldConfig) -> list[FeatureSlot]:
         elif group == "frontier":
             for name, low, high in FRONTIER_FEATURES:
                 add(name, group, low, high)
+        elif group == "wind":
+            add("wind_east", group, -2.0, 2.0)
+            add("wind_north", group, -2.0, 2.0)
     return slots
 
 
@@ -208,6 +215,10 @@ class ObservationBuilder:
                 assert world.coverage is not None
                 out[..., i : i + len(FRONTIER_FEATURES)] = self._frontier(world.coverage[sel], pos)
                 i += len(FRONTIER_FEATURES)
+            elif group == "wind":  # the same for every drone of a world
+                wind = np.clip(world.wind_mps[sel] * self.inv_speed, -self.two, self.two)
+                out[..., i : i + 2] = wind[:, None, :]
+                i += 2
         return out
 
     def _frontier(self, coverage: np.ndarray, pos: np.ndarray) -> np.ndarray:
