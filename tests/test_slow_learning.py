@@ -20,14 +20,15 @@ FAST = Path(__file__).resolve().parent.parent / "configs" / "fast.yaml"
 
 @pytest.mark.slow
 def test_fast_config_learns_to_search_the_paper_world(tmp_path: Path) -> None:
-    # Seed 0 of configs/sweeps/fast_5min.yaml scored 2255.1 greedy on 500 episodes (68%
-    # finding every target, no crash); the thresholds leave room for another machine's
-    # floating point and the 100-episode sample.
+    # Seed 0 of configs/sweeps/fast_5min.yaml scored 2622.4 greedy on 500 episodes (96.6%
+    # finding every target, no crash; without the frontier features 2255.1); the thresholds
+    # leave room for another machine's floating point and the 100-episode sample.
     cfg = load_config(FAST, ["train.final_eval_episodes=0"])
     run = train_run(cfg, tmp_path, progress=False)
     summary = evaluate_run(run, ["learned", "wall_avoiding"], episodes=100, write=False)
     learned = summary["policies"]["learned"]
     baseline = summary["policies"]["wall_avoiding"]
-    assert learned["team_return"]["mean"] > 2000
+    assert learned["team_return"]["mean"] > 2500
+    assert learned["success_rate"] > 0.85
     assert learned["team_return"]["mean"] > baseline["team_return"]["mean"] + 1500
     assert learned["crashes_per_episode"] < 0.05
