@@ -1,13 +1,13 @@
-# Issue 13, beyond the paper: the headline method (fast.yaml, 6 M world-steps, under 5 minutes
-# of training per seed) trained in a dynamic world: a teammate (drone 0) fails at step 50, no crash penalty.
+# Issue 13, beyond the paper: the headline method as it was when these ran
+# (ablations/fast_time_only.yaml: fast.yaml before the frontier features; 6 M world-steps) trained in a dynamic world: a teammate (drone 0) fails at step 50, no crash penalty.
 # Three seeds, each evaluated greedily on 500 paired episodes (eval seed 12345) beside the
 # baselines, in the world it was trained in. The robustness arm (the headline team trained in
 # the static paper world, evaluated in this one) is in docs/BEYOND.md.
 # Expected runtime on 2 cores, one trial at a time: 3 trials of about 6 minutes.
 #   dronesearch sweep configs/sweeps/beyond_failure.yaml --workers 1
 name: beyond_failure
-description: "fast.yaml trained with a teammate (drone 0) fails at step 50, no crash penalty"
-base: ../fast.yaml
+description: "fast_time_only.yaml trained with a teammate (drone 0) fails at step 50, no crash penalty"
+base: ../ablations/fast_time_only.yaml
 overrides:
   world.failures.scheduled: [{drone: 0, step: 50}]
 seeds: [0, 1, 2]

@@ -5,8 +5,8 @@
 # Expected runtime on 2 cores: about 6 minutes.
 #   dronesearch sweep configs/sweeps/beyond_wind_feature.yaml --workers 1
 name: beyond_wind_feature
-description: "fast.yaml trained with a steady 0.3 m/s wind blowing west, observing the wind"
-base: ../fast.yaml
+description: "fast_time_only.yaml trained with a steady 0.3 m/s wind blowing west, observing the wind"
+base: ../ablations/fast_time_only.yaml
 overrides:
   world.wind: {velocity_mps: [-0.3, 0.0], gust_std_mps: 0.0}
   world.observation.features: [paper, time, wind]

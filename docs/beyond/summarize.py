@@ -7,7 +7,7 @@ seed=<k>/run/eval/eval.json``) and those teams evaluated at every strength of th
 (``SWEEPS/beyond_cross/<option>/<condition>/seed<k>/eval.json``), prints the markdown tables
 and draws ``docs/beyond/returns_by_strength.png``.
 
-    python docs/beyond/summarize.py /work/expsweeps/beyond_robust /work/expsweeps
+    python docs/beyond/summarize.py runs/sweeps/beyond_robust runs/sweeps
 """
 
 from __future__ import annotations
