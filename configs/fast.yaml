@@ -8,7 +8,9 @@
 # - the learner settings of the issue-9 study (configs/studies/fast_a2c.yaml, trial 2 of 22,
 #   docs/REPRODUCTION.md): learning rate 2.88e-3 decaying linearly to 0 over the budget,
 #   entropy weight 0.0128, GAE lambda 0.98, normalised advantages (the paper: lr 1e-4,
-#   entropy 0.001, no GAE);
+#   entropy 0.001, no GAE), with the entropy weight decaying linearly to 0 over the budget
+#   (a sharp policy at the end: with a constant weight some seeds' greedy teams fall far
+#   behind their sampled ones, configs/ablations/fast_constant_entropy.yaml);
 # - the `time` feature (battery left) and the `frontier` features (the direction and distance
 #   to the nearest cell of the drone's OWN coverage memory it has not swept yet, and the share
 #   it has swept): a drone can search closed-loop where its clock-keyed path left a gap.
@@ -37,6 +39,7 @@ learner:
   gamma: 0.99
   gae_lambda: 0.98
   ent_coef: 0.0128
+  ent_coef_final: 0.0
   vf_coef: 1.0
   max_grad_norm: 0.5
   normalize_advantage: true
