@@ -20,9 +20,10 @@ FAST = Path(__file__).resolve().parent.parent / "configs" / "fast.yaml"
 
 @pytest.mark.slow
 def test_fast_config_learns_to_search_the_paper_world(tmp_path: Path) -> None:
-    # Seed 0 of configs/sweeps/fast_5min.yaml scored 2622.4 greedy on 500 episodes (96.6%
-    # finding every target, no crash; without the frontier features 2255.1); the thresholds
-    # leave room for another machine's floating point and the 100-episode sample.
+    # Seed 0 of configs/sweeps/issue9_entropy_decay.yaml (today's fast.yaml) scored 2637.3
+    # greedy on 500 episodes (98.2% finding every target, no crash; with a constant entropy
+    # weight 2622.4, without the frontier features 2255.1); the thresholds leave room for
+    # another machine's floating point and the 100-episode sample.
     cfg = load_config(FAST, ["train.final_eval_episodes=0"])
     run = train_run(cfg, tmp_path, progress=False)
     summary = evaluate_run(run, ["learned", "wall_avoiding"], episodes=100, write=False)
