@@ -58,13 +58,42 @@ def cell_centres(cfg: WorldConfig) -> np.ndarray:
     return np.stack([gx.ravel(), gy.ravel()], axis=1).astype(np.float32)
 
 
+def probe_axis(index: np.ndarray, n: int, side_m: float, wall: bool) -> np.ndarray:
+    """float32 probe coordinate along one axis of the cells ``index`` (of ``n`` over ``side_m``).
+
+    The cell's centre, or with ``wall`` the wall itself for the first and last cell.
+    """
+    cell = np.float32(side_m / n)
+    probe = (index + 0.5).astype(np.float32) * cell
+    if wall:
+        probe = np.where(index == 0, np.float32(0), probe)
+        probe = np.where(index == n - 1, np.float32(side_m), probe)
+    return probe.astype(np.float32)
+
+
+def cell_probes(cfg: WorldConfig) -> np.ndarray:
+    """(rows * cols, 2) the points the camera must see to sweep each cell, row-major.
+
+    ``observation.coverage_probe``: the centres (``cell_centres``), or with ``wall`` the
+    edge cells' points on the wall.
+    """
+    if cfg.observation.coverage_probe == "centre":
+        return cell_centres(cfg)
+    rows, cols = cfg.grid_shape
+    px = probe_axis(np.arange(cols), cols, cfg.area_width_m, wall=True)
+    py = probe_axis(np.arange(rows), rows, cfg.area_height_m, wall=True)
+    gx, gy = np.meshgrid(px, py)
+    return np.stack([gx.ravel(), gy.ravel()], axis=1)
+
+
 class CoverageStencil:
     """The coverage cells a camera sweeps, testing only a window of cells around each drone.
 
-    A cell is swept when its centre lies in the sector (``Sector``). Any centre within
-    ``range_m`` of a drone in cell (r0, c0) is in rows r0 + dr, columns c0 + dc for offsets
-    in a fixed window, so only those (about 25 for the defaults, against 108 cells) are
-    tested.
+    A cell is swept when its probe point (``cell_probes``: its centre, or for an edge cell
+    with ``coverage_probe: wall`` its point on the wall) lies in the sector (``Sector``). Any
+    probe within ``range_m`` of a drone in cell (r0, c0) is in rows r0 + dr, columns c0 + dc
+    for offsets in a fixed window, so only those (about 25 for the defaults, against 108
+    cells) are tested.
     """
 
     def __init__(self, cfg: WorldConfig) -> None:
@@ -83,6 +112,14 @@ class CoverageStencil:
 
         dr, dc = np.meshgrid(offsets(self.cell_h), offsets(self.cell_w), indexing="ij")
         self.d_row, self.d_col = dr.ravel(), dc.ravel()
+        # Probe coordinates of every row and column the window can reach, looked up by index
+        # + pad (a wall probe lies within reach of a drone in its cell too: the window holds).
+        wall = cfg.observation.coverage_probe == "wall"
+        self.pad_r, self.pad_c = int(-dr.min()) + 1, int(-dc.min()) + 1
+        rows_i = np.arange(-self.pad_r, self.rows + self.pad_r + 1)
+        cols_i = np.arange(-self.pad_c, self.cols + self.pad_c + 1)
+        self.probe_y = probe_axis(rows_i, self.rows, cfg.area_height_m, wall)
+        self.probe_x = probe_axis(cols_i, self.cols, cfg.area_width_m, wall)
 
     def swept(
         self, pos: np.ndarray, yaw_cs: np.ndarray, looking: np.ndarray
@@ -95,8 +132,8 @@ class CoverageStencil:
         x, y = pos[..., 0:1], pos[..., 1:2]
         row = np.floor(y / np.float32(self.cell_h)).astype(np.int64) + self.d_row  # (M, N, S)
         col = np.floor(x / np.float32(self.cell_w)).astype(np.int64) + self.d_col
-        dx = (col + 0.5).astype(np.float32) * np.float32(self.cell_w) - x
-        dy = (row + 0.5).astype(np.float32) * np.float32(self.cell_h) - y
+        dx = self.probe_x[np.clip(col + self.pad_c, 0, len(self.probe_x) - 1)] - x
+        dy = self.probe_y[np.clip(row + self.pad_r, 0, len(self.probe_y) - 1)] - y
         hit = self.sector.contains(dx, dy, yaw_cs[0][..., None], yaw_cs[1][..., None])
         hit &= (row >= 0) & (row < self.rows) & (col >= 0) & (col < self.cols)
         hit &= looking[..., None]

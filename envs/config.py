@@ -16,6 +16,7 @@ MAX_COVERAGE_CELLS = 100_000
 """Every world keeps a coverage grid per drone; beyond this it outgrows memory and time."""
 
 FeatureName = Literal["paper", "time", "coverage", "frontier", "wind"]
+CoverageProbe = Literal["centre", "wall"]
 StartPattern = Literal["corner", "random", "edge"]
 TargetMotionModel = Literal["static", "random_walk", "bounce"]
 MAX_TARGET_SPEED_MPS = 100.0
@@ -75,6 +76,12 @@ class ObservationConfig(_Strict):
     """Feature groups, in order: ``paper``, ``time``, ``coverage``, ``frontier``, ``wind``."""
     coverage_cell_m: float = Field(5.0, ge=0.5, le=1000.0)
     """Side of one cell of the coverage memory grid, metres (60 x 45 m -> 12 x 9 cells)."""
+    coverage_probe: CoverageProbe = "centre"
+    """The point of a cell a drone's camera must see for its memory to mark the cell swept:
+    ``centre`` (every cell at its centre), or ``wall``: the cells along the area's edge at
+    their point on the wall (the corner cells at the corner), inner cells at their centre.
+    With ``centre`` a target within about 2 m of a wall lies in a cell marked swept although
+    no camera has seen it, so the ``frontier`` features never send a drone back there."""
     wall_distance_cap_m: float = Field(10.0, gt=0.0, le=10_000.0)
     """Wall distances are capped at this many metres and divided by it."""
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dronesearch.envs.camera import CoverageStencil, Sector, cell_centres
+from dronesearch.envs.camera import CoverageStencil, Sector, cell_centres, cell_probes
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import BatchedSearchWorld
 
@@ -230,8 +230,10 @@ def test_targets_are_uniform_over_the_whole_area():
 
 
 # ------------------------------------------------------------------------------ coverage
-def test_coverage_stencil_equals_testing_every_cell():
-    cfg = WorldConfig(observation={"features": ["paper", "coverage"], "coverage_cell_m": 3.0})
+@pytest.mark.parametrize("probe", ["centre", "wall"])
+def test_coverage_stencil_equals_testing_every_cell(probe):
+    obs = {"features": ["paper", "coverage"], "coverage_cell_m": 3.0, "coverage_probe": probe}
+    cfg = WorldConfig(observation=obs)
     rng = np.random.default_rng(7)
     m, n = 300, 3
     pos = (rng.random((m, n, 2)) * [60.0, 45.0]).astype(np.float32)
@@ -241,10 +243,34 @@ def test_coverage_stencil_equals_testing_every_cell():
     stencil = CoverageStencil(cfg)
     got = np.zeros((m, n, stencil.n_cells), dtype=bool)
     got[stencil.swept(pos, yaw_cs, looking)] = True
-    cells = cell_centres(cfg)
+    cells = cell_probes(cfg)
     dx = cells[None, None, :, 0] - pos[..., 0:1]
     dy = cells[None, None, :, 1] - pos[..., 1:2]
     brute = Sector(cfg).contains(dx, dy, yaw_cs[0][..., None], yaw_cs[1][..., None])
     brute &= looking[..., None]
     assert got.sum() > 1000
     assert np.array_equal(got, brute)
+
+
+def test_wall_probes_lie_on_the_walls_and_centres_inside():
+    cfg = WorldConfig(observation={"features": ["paper", "frontier"], "coverage_probe": "wall"})
+    probes, centres = cell_probes(cfg).reshape(9, 12, 2), cell_centres(cfg).reshape(9, 12, 2)
+    assert np.array_equal(probes[1:-1, 1:-1], centres[1:-1, 1:-1])
+    assert np.all(probes[0, :, 1] == 0.0) and np.all(probes[-1, :, 1] == 45.0)
+    assert np.all(probes[:, 0, 0] == 0.0) and np.all(probes[:, -1, 0] == 60.0)
+    assert probes[0, 0].tolist() == [0.0, 0.0] and probes[-1, -1].tolist() == [60.0, 45.0]
+
+
+def test_an_edge_cell_is_swept_only_once_the_camera_reaches_the_wall():
+    # A drone 11 m north of the south wall, looking south: the bottom-row cell's centre
+    # (2.5 m up, 8.5 m away) is in the camera's 10 m range, its point on the wall is not.
+    pos = np.array([[[27.5, 11.0]]], dtype=np.float32)
+    yaw_cs = np.array([[[0.0]], [[-1.0]]], dtype=np.float32)  # facing south
+    looking = np.ones((1, 1), dtype=bool)
+    swept = {}
+    for probe in ("centre", "wall"):
+        cfg = WorldConfig(observation={"features": ["paper", "frontier"], "coverage_probe": probe})
+        stencil = CoverageStencil(cfg)
+        swept[probe] = set(stencil.swept(pos, yaw_cs, looking)[2].tolist())
+    bottom_cell = 5  # row 0, column 5: x in [25, 30)
+    assert bottom_cell in swept["centre"] and bottom_cell not in swept["wall"]

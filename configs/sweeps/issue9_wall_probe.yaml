@@ -1,0 +1,18 @@
+# Issue 9: where do today's greedy teams miss targets? `python docs/issue9_misses/misses.py RUN`
+# on seed 0 of configs/sweeps/issue9_entropy_decay.yaml: 11 of its 12 missed targets (500
+# episodes) lie within 1.6 m of a wall, in an edge cell whose centre one drone's camera had
+# swept, so its `frontier` features never sent it back. Hypothesis: probing the edge cells at
+# their point on the wall (`world.observation.coverage_probe: wall`) keeps such cells on the
+# frontier until a camera has reached the wall there, and the misses go away.
+# fast.yaml with the wall probe, the same seeds as issue9_entropy_decay.yaml.
+# Expected runtime on 2 cores (--workers 2): 5 trials of about 5 minutes, 13-15 minutes.
+#   dronesearch sweep configs/sweeps/issue9_wall_probe.yaml --workers 2
+name: issue9_wall_probe
+description: "fast.yaml with edge cells probed at the wall (coverage_probe: wall), 5 seeds"
+base: ../fast.yaml
+grid:
+  world.observation.coverage_probe: [wall]
+seeds: [0, 1, 2, 3, 4]
+eval:
+  episodes: 500
+  policies: [learned, sweep]
