@@ -81,7 +81,8 @@ class ObservationConfig(_Strict):
     ``centre`` (every cell at its centre), or ``wall``: the cells along the area's edge at
     their point on the wall (the corner cells at the corner), inner cells at their centre.
     With ``centre`` a target within about 2 m of a wall lies in a cell marked swept although
-    no camera has seen it, so the ``frontier`` features never send a drone back there."""
+    no camera has seen it, so the ``frontier`` features never send a drone back there. The
+    ``frontier`` features point at the cell's centre either way."""
     wall_distance_cap_m: float = Field(10.0, gt=0.0, le=10_000.0)
     """Wall distances are capped at this many metres and divided by it."""
 

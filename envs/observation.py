@@ -25,8 +25,9 @@ index  name            min   max   meaning
 wall, column 0 at the west wall): 1 if this drone's own camera has swept the cell's centre in
 this episode. ``frontier`` adds four values from the same memory, for a policy that searches
 closed-loop: ``frontier_cos`` and ``frontier_sin`` (in [-1, 1]), the direction from the drone
-to the probe point (``observation.coverage_probe``: the centre, or for an edge cell its point
-on the wall) of the nearest cell its own camera has not swept; ``frontier_distance`` (in
+to the centre of the nearest cell its own camera has not swept (with
+``observation.coverage_probe: wall`` an edge cell counts as swept only once the camera has
+seen its point on the wall); ``frontier_distance`` (in
 [0, 1]), that distance over the area's diagonal; ``swept_fraction`` (in [0, 1]), the share of
 cells it has swept. With every cell swept the first three are 0.
 ``wind`` adds ``wind_east`` and ``wind_north`` in [-2, 2]: the wind blowing in the drone's
@@ -41,7 +42,7 @@ from typing import Protocol
 
 import numpy as np
 
-from dronesearch.envs.camera import cell_probes
+from dronesearch.envs.camera import cell_centres
 from dronesearch.envs.config import WorldConfig
 
 
@@ -185,7 +186,10 @@ class ObservationBuilder:
         self.zero, self.two = np.float32(0), np.float32(2)  # numpy scalars are cheaper in ufuncs
         self.paper_only = cfg.observation.features == ["paper"]
         if "frontier" in cfg.observation.features:
-            centres = cell_probes(cfg)  # (cells, 2)
+            # The centres even with wall probes: pointing a drone at a probe on the wall sent it
+            # out of the area (docs/REPRODUCTION.md, the wall probe); at the centre it is 2.5 m
+            # in and turns its camera to the wall.
+            centres = cell_centres(cfg)  # (cells, 2)
             self.centres_x, self.centres_y = centres[:, 0].copy(), centres[:, 1].copy()
             self.inv_diag = np.float32(1.0 / np.hypot(cfg.area_width_m, cfg.area_height_m))
             self.inv_cells = np.float32(1.0 / len(centres))
