@@ -1,13 +1,12 @@
 # Independent learners (the paper's DA2C: one model per drone) against parameter sharing
 # (one model for all drones). 3 drones, 3 targets, fast settings, 500 evaluation episodes.
-# Expected runtime on 2 cores (--workers 2): 6 trials x (600 s training + ~1 min
-# evaluation) in 3 rounds, about 35 minutes.
-#   dronesearch sweep configs/sweeps/sharing.yaml
+# The independent arm is configs/fast.yaml itself (the same trials as seeds 0-2 of
+# configs/sweeps/issue9_entropy_decay.yaml); `--only '*shared*'` runs the shared arm alone.
+# Expected runtime on 2 cores (--workers 2): 6 trials of about 5 minutes, about 15 minutes.
+#   dronesearch sweep configs/sweeps/sharing.yaml --workers 2
 name: sharing
 description: "Independent models per drone (DA2C) vs one shared model"
-# The figures in docs/REPRODUCTION.md were measured with fast.yaml as it was before the
-# issue-9 study, kept as ablations/fast_untuned.yaml; a rerun with today's fast.yaml is pending.
-base: ../ablations/fast_untuned.yaml
+base: ../fast.yaml
 grid:
   learner.sharing: [independent, shared]
 overrides:
@@ -16,4 +15,4 @@ overrides:
 seeds: [0, 1, 2]
 eval:
   episodes: 500
-  policies: [learned, wall_avoiding]
+  policies: [learned, sweep]
