@@ -5,6 +5,9 @@
 # their point on the wall (`world.observation.coverage_probe: wall`) keeps such cells on the
 # frontier until a camera has reached the wall there, and the misses go away.
 # fast.yaml with the wall probe, the same seeds as issue9_entropy_decay.yaml.
+# Result (seeds 0 and 1, docs/REPRODUCTION.md "Where the greedy team misses targets"):
+# rejected; seed 0 2535.2, seed 1 2149.3 (a drone learns to fly out at a corner), against
+# 2637.3 and 2641.2 with the centre probes. Seeds 2-4 not run.
 # Expected runtime on 2 cores (--workers 2): 5 trials of about 5 minutes, 13-15 minutes.
 #   dronesearch sweep configs/sweeps/issue9_wall_probe.yaml --workers 2
 name: issue9_wall_probe
