@@ -68,7 +68,8 @@ def plot_returns(summary: dict[str, Any], path: Path) -> Path:
         f"{summary['episodes']} evaluation episodes, {summary['n_drones']} drones, "
         f"{summary['n_targets']} targets"
     )
-    ax.legend(fontsize=8, loc="upper left")
+    # Below the axes: inside, it hid the tallest bar's label (the learned team's, on the left).
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     return path
