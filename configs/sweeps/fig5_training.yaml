@@ -3,14 +3,14 @@
 # baselines (Fig. 6: learned vs random vs collision-free; we add our sweep reference).
 # Paper: training return near 2648 after ~400 episodes; evaluation 1388.36 (learned),
 # -1314.72 (random), -247.56 (collision-free).
-# Expected runtime on 2 cores (--workers 2): 5 trials x (600 s training + ~1 min evaluation)
-# in 3 rounds, about 35 minutes.
-#   dronesearch sweep configs/sweeps/fig5_training.yaml
+# Today's fast.yaml: the same config and seeds as configs/sweeps/issue9_entropy_decay.yaml,
+# whose trials docs/REPRODUCTION.md reports (this file adds the baselines to the evaluation).
+# Expected runtime on 2 cores (--workers 2): 5 trials of about 5 minutes (+ ~1 min
+# evaluation) in 3 rounds, about 17 minutes.
+#   dronesearch sweep configs/sweeps/fig5_training.yaml --workers 2
 name: fig5_training
 description: "Fig. 5 (training curve, 5 seeds) and Fig. 6 (evaluation vs baselines), 3 drones, 3 targets"
-# The figures in docs/REPRODUCTION.md were measured with fast.yaml as it was before the
-# issue-9 study, kept as ablations/fast_untuned.yaml; a rerun with today's fast.yaml is pending.
-base: ../ablations/fast_untuned.yaml
+base: ../fast.yaml
 overrides:
   world.n_drones: 3
   world.n_targets: 3
