@@ -1,6 +1,9 @@
-"""Where does a trained team miss targets? Plays its greedy policy and lists every target
-still unfound when an episode hits the step limit: its position, its distance to the nearest
-wall, and whether its coverage cell was marked swept in some drone's own memory.
+"""Where a trained team misses targets, or finds them late.
+
+Plays its greedy policy and lists every target still unfound when an episode hits the step
+limit (its position, its distance to the nearest wall, and which drones' own coverage memory
+marks its cell swept), then summarises the targets found late (at step --late or after) the
+same way, and the steps to find every target.
 
     python docs/issue9_misses/misses.py RUN_DIR [--episodes 500] [--worlds 100] [--seed 1000]
 
@@ -16,48 +19,88 @@ import argparse
 import numpy as np
 import torch
 
+from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import BatchedSearchWorld
 from dronesearch.eval.policies import load_team
 
 
+def cell_of(cfg: WorldConfig, x: float, y: float) -> int:
+    """Index of the coverage cell holding (x, y)."""
+    rows, cols = cfg.grid_shape
+    row = min(int(y // (cfg.area_height_m / rows)), rows - 1)
+    return row * cols + min(int(x // (cfg.area_width_m / cols)), cols - 1)
+
+
+def to_wall(cfg: WorldConfig, x: float, y: float) -> float:
+    """Distance from (x, y) to the nearest wall, metres."""
+    return min(x, y, cfg.area_width_m - x, cfg.area_height_m - y)
+
+
 def main() -> None:
+    """Play the episodes, then print the missed targets and the summaries."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("run_dir")
     parser.add_argument("--episodes", type=int, default=500)
     parser.add_argument("--worlds", type=int, default=100)
     parser.add_argument("--seed", type=int, default=1000)
+    parser.add_argument("--late", type=int, default=200, help="a find at this step or later")
     args = parser.parse_args()
     torch.set_num_threads(1)
     loaded = load_team(args.run_dir)
     cfg = loaded.world
-    rows, cols = cfg.grid_shape
-    cell_w, cell_h = cfg.area_width_m / cols, cfg.area_height_m / rows
     world = BatchedSearchWorld(cfg, n_worlds=args.worlds, autoreset=False, track_coverage=True)
-    missed, episodes = [], 0
+    missed: list[tuple[float, float, float, list[int]]] = []
+    late: list[tuple[float, bool]] = []  # (distance to wall, cell already swept when found)
+    steps: list[int] = []
     for chunk in range(max(1, args.episodes // args.worlds)):
         obs = world.reset(seed=args.seed + chunk)
         start, done = np.ones(args.worlds, bool), np.zeros(args.worlds, bool)
         while not done.all():
+            assert world.coverage is not None
+            found, swept, t = world.found.copy(), world.coverage.any(axis=1), world.t.copy()
             result = world.step(loaded.team.act(obs, start, True))
             obs, start = result.obs, np.zeros(args.worlds, bool)
+            for b, k in zip(*np.nonzero(world.found & ~found), strict=True):
+                if t[b] >= args.late:
+                    x, y = (float(v) for v in world.targets[b, k])
+                    late.append((to_wall(cfg, x, y), bool(swept[b, cell_of(cfg, x, y)])))
+            if result.episodes:
+                ok = result.episodes["success"].astype(bool)
+                steps += result.episodes["steps"][ok].astype(int).tolist()
             done |= result.done
-        episodes += args.worlds
         assert world.coverage is not None
         for b, k in zip(*np.nonzero(~world.found), strict=True):
             x, y = (float(v) for v in world.targets[b, k])
-            cell = min(int(y // cell_h), rows - 1) * cols + min(int(x // cell_w), cols - 1)
-            wall = min(x, y, cfg.area_width_m - x, cfg.area_height_m - y)
-            swept_by = np.nonzero(world.coverage[b, :, cell])[0].tolist()
-            missed.append((x, y, wall, swept_by, int(world.crashes[b])))
+            swept_by = np.nonzero(world.coverage[b, :, cell_of(cfg, x, y)])[0].tolist()
+            missed.append((x, y, to_wall(cfg, x, y), swept_by))
+    episodes = max(1, args.episodes // args.worlds) * args.worlds
     print(f"{episodes} episodes, {len(missed)} targets missed")
-    print("     x      y  to wall  cell swept by drones  crashes")
-    for x, y, wall, swept_by, crashes in missed:
-        print(f"{x:6.1f} {y:6.1f} {wall:8.2f}  {str(swept_by):20s}  {crashes}")
+    print("     x      y  to wall  cell swept by drones")
+    for x, y, wall, swept_by in missed:
+        print(f"{x:6.1f} {y:6.1f} {wall:8.2f}  {swept_by}")
     if missed:
         walls = np.array([m[2] for m in missed])
-        swept = np.mean([bool(m[3]) for m in missed])
-        print(f"within 2 m of a wall: {np.mean(walls < 2.0):.0%}; in a cell some drone's "
-              f"memory marks swept: {swept:.0%}")
+        print(
+            f"missed: within 2 m of a wall {np.mean(walls < 2.0):.0%}; in a cell some "
+            f"drone's memory marks swept {np.mean([bool(m[3]) for m in missed]):.0%}"
+        )
+    if late:
+        walls, swept = np.array([m[0] for m in late]), np.array([m[1] for m in late])
+        print(
+            f"found at step {args.late} or later: {len(late)} targets; within 2 m of a wall "
+            f"{np.mean(walls < 2.0):.0%}; in a cell already swept {np.mean(swept):.0%}"
+        )
+    if steps:
+        s = np.array(steps)
+        print(
+            f"steps to find all ({s.size} episodes): mean {s.mean():.1f}, median "
+            f"{np.median(s):.0f}, 90th percentile {np.percentile(s, 90):.0f}, "
+            f"over {args.late}: {np.mean(s > args.late):.0%}"
+        )
+    area_in_strip = 1 - (cfg.area_width_m - 4) * (cfg.area_height_m - 4) / (
+        cfg.area_width_m * cfg.area_height_m
+    )
+    print(f"(the 2 m strip along the walls is {area_in_strip:.0%} of the area)")
 
 
 if __name__ == "__main__":
