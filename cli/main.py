@@ -1,39 +1,47 @@
 """``dronesearch`` command: dispatches subcommands to the thin CLIs beside this module.
 
-Each subcommand is a module of this package with a ``main(argv, prog) -> int``. A
+Each subcommand is a module of this package with a ``main(argv, prog) -> int``, imported
+only when it runs (``dronesearch --help`` does not load torch or matplotlib). A
 ``UserError`` (bad config, path, flag) becomes a one-paragraph message on stderr and exit
 status 2, never a traceback.
 """
 
 from __future__ import annotations
 
+import importlib
 import os
 import sys
 from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
 from dronesearch import __version__
-from dronesearch.cli import bench, demo, plot, render, sweep, train, tune
-from dronesearch.cli import eval as eval_cli
 from dronesearch.experiment.errors import UserError
 
 
 class Command(NamedTuple):
-    """A subcommand: its entry point and its one-line help."""
+    """A subcommand: the module ``dronesearch.cli.<module>`` that runs it, its one-line help."""
 
-    main: Callable[[list[str], str], int]
+    module: str
     help: str
+
+    @property
+    def main(self) -> Callable[[list[str], str], int]:
+        """The module's ``main(argv, prog)``, imported on first use."""
+        main: Callable[[list[str], str], int] = importlib.import_module(
+            f"dronesearch.cli.{self.module}"
+        ).main
+        return main
 
 
 COMMANDS: dict[str, Command] = {
-    "train": Command(train.main, "train a team from a YAML config (or --resume a run)"),
-    "eval": Command(eval_cli.main, "evaluate a run's learned team against the baselines"),
-    "render": Command(render.main, "write a video of one episode of a policy"),
-    "plot": Command(plot.main, "plot training curves of one or more runs"),
-    "sweep": Command(sweep.main, "run a grid of train+eval trials (local pool or Ray)"),
-    "tune": Command(tune.main, "hyperparameter search with Optuna"),
-    "bench": Command(bench.main, "print throughput benchmarks of the simulator and trainer"),
-    "demo": Command(demo.main, "the README's main job: a short end-to-end demonstration"),
+    "train": Command("train", "train a team from a YAML config (or --resume a run)"),
+    "eval": Command("eval", "evaluate a run's learned team against the baselines"),
+    "render": Command("render", "write a video of one episode of a policy"),
+    "plot": Command("plot", "plot training curves of one or more runs"),
+    "sweep": Command("sweep", "run a grid of train+eval trials (local pool or Ray)"),
+    "tune": Command("tune", "hyperparameter search with Optuna"),
+    "bench": Command("bench", "print throughput benchmarks of the simulator and trainer"),
+    "demo": Command("demo", "the README's main job: a short end-to-end demonstration"),
 }
 
 
