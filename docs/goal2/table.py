@@ -1,0 +1,69 @@
+r"""The issue-9 goal-2 table: each grid point's learned team against the scripted sweep.
+
+Reads the ``summary.json`` of finished sweeps (``dronesearch sweep``) and prints one
+Markdown row per grid point: the greedy return per seed, their mean and std, the share of
+episodes finding every target, crashes, the sweep's return on the same episodes, learned /
+sweep, and the training times. Trials of several sweeps with the same config and seed (the
+3 x 3 point is fast.yaml itself) can be merged with --extra.
+
+    python docs/goal2/table.py runs/sweeps/fig8_targets world.n_targets \
+        --extra 3=runs/sweeps/issue9_entropy_decay --seeds 0 1 2
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+from pathlib import Path
+from typing import Any
+
+
+def trials(sweep_dir: Path) -> list[dict[str, Any]]:
+    """The finished (status ok) trial rows of a sweep's summary.json."""
+    summary = json.loads((sweep_dir / "summary.json").read_text())
+    return [t for t in summary["trials"] if t["status"] == "ok"]
+
+
+def row(value: Any, rows: list[dict[str, Any]]) -> str:
+    """One Markdown row for the trials ``rows`` of one grid point."""
+    learned = [t["eval.learned.team_return.mean"] for t in rows]
+    sweep = statistics.mean(t["eval.sweep.team_return.mean"] for t in rows)
+    found = statistics.mean(t["eval.learned.success_rate"] for t in rows)
+    crashes = statistics.mean(t["eval.learned.crashes_per_episode"] for t in rows)
+    times = [t["train_wall_time_s"] for t in rows]
+    mean = statistics.mean(learned)
+    std = statistics.stdev(learned) if len(learned) > 1 else 0.0
+    seeds = ", ".join(f"{v:.1f}" for v in learned)
+    return (
+        f"| {value} | {seeds} | **{mean:.1f} +- {std:.1f}** | {found:.1%} | {crashes:.3f} | "
+        f"{sweep:.1f} | {mean / sweep:.1%} | {min(times):.0f}-{max(times):.0f} s |"
+    )
+
+
+def main() -> None:
+    """Print the table."""
+    parser = argparse.ArgumentParser(description=(__doc__ or "").split("\n\n")[0])
+    parser.add_argument("sweep_dir", type=Path)
+    parser.add_argument("key", help="the grid key, e.g. world.n_targets")
+    parser.add_argument("--extra", action="append", default=[], help="VALUE=SWEEP_DIR")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    args = parser.parse_args()
+    points: dict[Any, list[dict[str, Any]]] = {}
+    for t in trials(args.sweep_dir):
+        if t["seed"] in args.seeds:
+            points.setdefault(t[args.key], []).append(t)
+    for extra in args.extra:
+        value, folder = extra.split("=", 1)
+        points[int(value)] = [t for t in trials(Path(folder)) if t["seed"] in args.seeds]
+    print(
+        f"| {args.key.split('.')[-1]} | greedy per seed | mean +- std | all found | "
+        "crashes / ep. | sweep | learned / sweep | training time |"
+    )
+    print("| ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |")
+    for value in sorted(points):
+        print(row(value, sorted(points[value], key=lambda t: t["seed"])))
+
+
+if __name__ == "__main__":
+    main()
