@@ -5,8 +5,11 @@
 # unswept; a longer horizon (0.995: 22%) makes the tail visible, a shorter one (0.98) hides
 # it more. The direction test: fast.yaml with gamma 0.98 and 0.995 on seed 0 (today's
 # 2637.3), then the better one on more seeds.
-# Expected runtime on 2 cores (--workers 2): 2 trials of about 5 minutes.
-#   dronesearch sweep configs/sweeps/issue9_gamma_frontier.yaml --workers 2 --only '*seed=0'
+# Result (docs/REPRODUCTION.md): gamma 0.98 on seed 0 2618.6; gamma 0.995 on seeds 0-4
+# 2639.3 +- 13.6 (today's 0.99: 2637.6 +- 2.8), fewer misses but longer searches; rejected.
+# Expected runtime on 2 cores (--workers 2): 6 trials of about 5 minutes, about 15 minutes
+# (gamma 0.98 ran on seed 0 only: --only 'gamma=0.98__seed=0' --only 'gamma=0.995*').
+#   dronesearch sweep configs/sweeps/issue9_gamma_frontier.yaml --workers 2
 name: issue9_gamma_frontier
 description: "fast.yaml with a longer or shorter horizon (gamma 0.995, 0.98)"
 base: ../fast.yaml
