@@ -2,7 +2,8 @@
 
 A drone's camera sees a circular sector centred on its yaw (``fov_deg`` wide, ``range_m``
 deep). ``Sector.contains`` is the one test used both for target detection and for the coverage
-memory. ``CoverageStencil`` finds the coverage cells whose centre lies in a sector by testing
+memory. ``CoverageStencil`` finds the coverage cells whose probe point (the centre, or an edge
+cell's point on the wall with ``observation.coverage_probe: wall``) lies in a sector by testing
 only the few cells near each drone (a precomputed window of cell offsets) instead of all
 rows x cols cells.
 """
@@ -61,11 +62,12 @@ def cell_centres(cfg: WorldConfig) -> np.ndarray:
 def probe_axis(index: np.ndarray, n: int, side_m: float, wall: bool) -> np.ndarray:
     """float32 probe coordinate along one axis of the cells ``index`` (of ``n`` over ``side_m``).
 
-    The cell's centre, or with ``wall`` the wall itself for the first and last cell.
+    The cell's centre, or with ``wall`` the wall itself for the first and last cell (a
+    single cell keeps its centre: it touches both walls).
     """
     cell = np.float32(side_m / n)
     probe = (index + 0.5).astype(np.float32) * cell
-    if wall:
+    if wall and n > 1:
         probe = np.where(index == 0, np.float32(0), probe)
         probe = np.where(index == n - 1, np.float32(side_m), probe)
     return probe.astype(np.float32)

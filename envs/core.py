@@ -400,7 +400,7 @@ class BatchedSearchWorld:
         self.estimates[wi, ti, 1] = origin[:, 1] + rng_m * np.sin(bearing)
 
     def _sweep_coverage(self, looking: np.ndarray, idx: np.ndarray | None = None) -> None:
-        """Add the cells whose centre lies in each looking drone's camera sector."""
+        """Add the cells whose probe point lies in each looking drone's camera sector."""
         assert self.coverage is not None and self._stencil is not None
         sel = slice(None) if idx is None else idx
         world, drone, cell = self._stencil.swept(self.pos[sel], self.yaw_cs[:, sel], looking)

@@ -22,13 +22,13 @@ index  name            min   max   meaning
 
 ``time`` adds one value, ``battery_left`` in [0, 1]: 1 - step / max_steps.
 ``coverage`` adds rows x cols values in {0, 1}, ``coverage_r{row}_c{col}`` (row 0 at the south
-wall, column 0 at the west wall): 1 if this drone's own camera has swept the cell's centre in
-this episode. ``frontier`` adds four values from the same memory, for a policy that searches
-closed-loop: ``frontier_cos`` and ``frontier_sin`` (in [-1, 1]), the direction from the drone
-to the centre of the nearest cell its own camera has not swept (with
-``observation.coverage_probe: wall`` an edge cell counts as swept only once the camera has
-seen its point on the wall); ``frontier_distance`` (in
-[0, 1]), that distance over the area's diagonal; ``swept_fraction`` (in [0, 1]), the share of
+wall, column 0 at the west wall): 1 if this drone's own camera has swept the cell's centre (its
+probe point, ``observation.coverage_probe``) in this episode. ``frontier`` adds four values
+from the same memory, for a policy that searches closed-loop: ``frontier_cos`` and
+``frontier_sin`` (in [-1, 1]), the direction from the drone to the centre of the nearest cell
+its own camera has not swept (with ``observation.coverage_probe: wall`` an edge cell counts as
+swept only once the camera has seen its point on the wall); ``frontier_distance`` (in [0, 1]),
+that distance over the area's diagonal; ``swept_fraction`` (in [0, 1]), the share of
 cells it has swept. With every cell swept the first three are 0.
 ``wind`` adds ``wind_east`` and ``wind_north`` in [-2, 2]: the wind blowing in the drone's
 world on the last step (``world.wind``: mean plus gust, m/s) / commanded speed, clipped; 0

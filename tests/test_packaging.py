@@ -148,3 +148,19 @@ def test_the_wheel_holds_only_the_dronesearch_package(tmp_path: Path) -> None:
     for module in ("envs/core.py", "agents/coordinator.py", "experiment/rundir.py", "cli/main.py"):
         assert f"dronesearch/{module}" in names
     assert not any("/tests/" in n or n.startswith("tests/") for n in names)
+
+
+def test_every_subcommand_imports_and_help_loads_no_heavy_library(tmp_path: Path) -> None:
+    # The subcommands are imported only when they run (cli/main.py): a typo in a module name
+    # would show only then, so import each one here; and the top-level help must stay quick.
+    from dronesearch.cli.main import COMMANDS
+
+    assert all(callable(command.main) for command in COMMANDS.values())
+    probe = (
+        "import sys\nfrom dronesearch.cli.main import main\nmain(['--help'])\n"
+        "print(sorted(m for m in ('torch', 'matplotlib', 'stable_baselines3') if m in sys.modules))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, check=True, cwd=tmp_path
+    ).stdout
+    assert out.strip().splitlines()[-1] == "[]"

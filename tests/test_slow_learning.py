@@ -24,14 +24,14 @@ def test_fast_config_learns_to_search_the_paper_world(tmp_path: Path) -> None:
     # greedy on 500 episodes (98.2% finding every target, no crash), and 2624.3 with 97% on
     # the 100 episodes this test plays (`dronesearch eval RUN --episodes 100`); without the
     # frontier features the same seed scored 2255.1, with a constant entropy weight seed 3
-    # scored 2363.8. The thresholds leave room for about four more missed episodes (another
-    # machine's floating point).
+    # scored 2363.8. The thresholds leave room for four more missed episodes in the 100
+    # (another machine's floating point) and at most one crash.
     cfg = load_config(FAST, ["train.final_eval_episodes=0"])
     run = train_run(cfg, tmp_path, progress=False)
     summary = evaluate_run(run, ["learned", "wall_avoiding"], episodes=100, write=False)
     learned = summary["policies"]["learned"]
     baseline = summary["policies"]["wall_avoiding"]
     assert learned["team_return"]["mean"] > 2580
-    assert learned["success_rate"] > 0.93
+    assert learned["success_rate"] >= 0.93
     assert learned["team_return"]["mean"] > baseline["team_return"]["mean"] + 1500
     assert learned["crashes_per_episode"] < 0.02

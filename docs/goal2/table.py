@@ -3,8 +3,10 @@ r"""The issue-9 goal-2 table: each grid point's learned team against the scripte
 Reads the ``summary.json`` of finished sweeps (``dronesearch sweep``) and prints one
 Markdown row per grid point: the greedy return per seed, their mean and std, the share of
 episodes finding every target, crashes, the sweep's return on the same episodes, learned /
-sweep, and the training times. Trials of several sweeps with the same config and seed (the
-3 x 3 point is fast.yaml itself) can be merged with --extra.
+sweep, and the training times. A grid point can be taken from another sweep that trained
+the same config and seeds (the 3 x 3 point is fast.yaml itself) with --extra VALUE=SWEEP_DIR;
+its trials join those of VALUE (a seed found in both counts once). Failed trials are left
+out; the seeds column says how many each row has.
 
     python docs/goal2/table.py runs/sweeps/fig8_targets world.n_targets \
         --extra 3=runs/sweeps/issue9_entropy_decay --seeds 0 1 2
@@ -36,8 +38,8 @@ def row(value: Any, rows: list[dict[str, Any]]) -> str:
     std = statistics.stdev(learned) if len(learned) > 1 else 0.0
     seeds = ", ".join(f"{v:.1f}" for v in learned)
     return (
-        f"| {value} | {seeds} | **{mean:.1f} +- {std:.1f}** | {found:.1%} | {crashes:.3f} | "
-        f"{sweep:.1f} | {mean / sweep:.1%} | {min(times):.0f}-{max(times):.0f} s |"
+        f"| {value} | {len(rows)} | {seeds} | **{mean:.1f} +- {std:.1f}** | {found:.1%} | "
+        f"{crashes:.3f} | {sweep:.1f} | {mean / sweep:.1%} | {min(times):.0f}-{max(times):.0f} s |"
     )
 
 
@@ -49,18 +51,21 @@ def main() -> None:
     parser.add_argument("--extra", action="append", default=[], help="VALUE=SWEEP_DIR")
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     args = parser.parse_args()
+    args.seeds = set(args.seeds)
     points: dict[Any, list[dict[str, Any]]] = {}
     for t in trials(args.sweep_dir):
         if t["seed"] in args.seeds:
             points.setdefault(t[args.key], []).append(t)
     for extra in args.extra:
-        value, folder = extra.split("=", 1)
-        points[int(value)] = [t for t in trials(Path(folder)) if t["seed"] in args.seeds]
+        text, folder = extra.split("=", 1)
+        rows = points.setdefault(json.loads(text), [])  # "3" -> 3, "0.5" -> 0.5
+        have = {t["seed"] for t in rows}
+        rows += [t for t in trials(Path(folder)) if t["seed"] in args.seeds - have]
     print(
-        f"| {args.key.split('.')[-1]} | greedy per seed | mean +- std | all found | "
+        f"| {args.key.split('.')[-1]} | seeds | greedy per seed | mean +- std | all found | "
         "crashes / ep. | sweep | learned / sweep | training time |"
     )
-    print("| ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |")
+    print("| ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |")
     for value in sorted(points):
         print(row(value, sorted(points[value], key=lambda t: t["seed"])))
 

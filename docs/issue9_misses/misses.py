@@ -1,9 +1,11 @@
 """Where a trained team misses targets, or finds them late.
 
-Plays its greedy policy and lists every target still unfound when an episode hits the step
-limit (its position, its distance to the nearest wall, and which drones' own coverage memory
-marks its cell swept), then summarises the targets found late (at step --late or after) the
-same way, and the steps to find every target.
+Plays its greedy policy and lists every target still unfound when an episode ends (at the
+step limit, or with every drone crashed): its position, its distance to the nearest wall,
+and which drones' own coverage memory marks its cell swept. Then it summarises the targets
+found late (on step --late or after, counting steps from 1) the same way, and the steps to
+find every target. The episodes are played in batches of --worlds, so --episodes is rounded
+down to a multiple of it.
 
     python docs/issue9_misses/misses.py RUN_DIR [--episodes 500] [--worlds 100] [--seed 1000]
 
@@ -57,11 +59,12 @@ def main() -> None:
         start, done = np.ones(args.worlds, bool), np.zeros(args.worlds, bool)
         while not done.all():
             assert world.coverage is not None
-            found, swept, t = world.found.copy(), world.coverage.any(axis=1), world.t.copy()
+            found, t = world.found.copy(), world.t.copy()
+            swept = np.logical_or.reduce(world.coverage, axis=1)  # (B, cells): by any drone
             result = world.step(loaded.team.act(obs, start, True))
             obs, start = result.obs, np.zeros(args.worlds, bool)
             for b, k in zip(*np.nonzero(world.found & ~found), strict=True):
-                if t[b] >= args.late:
+                if t[b] + 1 >= args.late:  # t counts the steps before this one
                     x, y = (float(v) for v in world.targets[b, k])
                     late.append((to_wall(cfg, x, y), bool(swept[b, cell_of(cfg, x, y)])))
             if result.episodes:
