@@ -1,5 +1,5 @@
 # Issue 9: where do today's greedy teams miss targets? `python docs/issue9_misses/misses.py RUN`
-# on seed 0 of configs/sweeps/issue9_entropy_decay.yaml: 11 of its 12 missed targets (500
+# on seed 0 of configs/sweeps/issue9_entropy_decay.yaml: 10 of its 12 missed targets (500
 # episodes) lie within 1.6 m of a wall, in an edge cell whose centre one drone's camera had
 # swept, so its `frontier` features never sent it back. Hypothesis: probing the edge cells at
 # their point on the wall (`world.observation.coverage_probe: wall`) keeps such cells on the
