@@ -2,6 +2,7 @@
 # (one model for all drones). 3 drones, 3 targets, fast settings, 500 evaluation episodes.
 # The independent arm is configs/fast.yaml itself (the same trials as seeds 0-2 of
 # configs/sweeps/issue9_entropy_decay.yaml); `--only '*shared*'` runs the shared arm alone.
+# Result (docs/REPRODUCTION.md): independent 2638.9 +- 2.1 greedy, shared 2548.1 +- 80.0.
 # Expected runtime on 2 cores (--workers 2): 6 trials of about 5 minutes, about 15 minutes.
 #   dronesearch sweep configs/sweeps/sharing.yaml --workers 2
 name: sharing
