@@ -155,6 +155,11 @@ RANGES = [
         ["train", SMOKE, "--set", "world.observation.features=[bogus]"],
         "world.observation.features.0",
     ),
+    (
+        "unknown-coverage-probe",
+        ["train", SMOKE, "--set", "world.observation.coverage_probe=corner"],
+        "world.observation.coverage_probe: 'corner'",
+    ),
     ("negative-config-seed", ["train", SMOKE, "--set", "seed=-1"], "seed: -1"),
     (
         "eval-episodes-set-zero",
