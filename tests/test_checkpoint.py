@@ -62,7 +62,8 @@ def test_crash_mid_write_keeps_previous_latest(
 def test_unreadable_newest_falls_back(tmp_path: Path) -> None:
     ckpt.save_checkpoint(tmp_path, 1, {"value": 1}, keep=3)
     ckpt.checkpoint_path(tmp_path, 2).write_bytes(b"\x80\x05garbage")
-    _, state = ckpt.load_latest(tmp_path)
+    with pytest.warns(UserWarning, match="skipped 1 unreadable newer checkpoint"):
+        _, state = ckpt.load_latest(tmp_path)
     assert state["value"] == 1
     with pytest.raises(ckpt.CheckpointError):
         ckpt.load_latest(tmp_path / "missing")

@@ -135,7 +135,8 @@ def test_a_killed_writers_temporary_checkpoint_is_cleaned(stopped_run, capsys):
     stale = stopped_run / rundir.CHECKPOINTS / ".tmp-ckpt_abc.pkl"
     stale.write_bytes(b"half")
     (stopped_run / rundir.META).write_text("{not json")
-    status, err = _cli(["train", "--resume", str(stopped_run), "--no-progress"], capsys)
+    with pytest.warns(UserWarning, match="meta.json was unreadable; kept as meta.json.damaged"):
+        status, err = _cli(["train", "--resume", str(stopped_run), "--no-progress"], capsys)
     assert status == 0, err
     assert not stale.exists()
     assert (stopped_run / "meta.json.damaged").read_text() == "{not json"
