@@ -34,7 +34,8 @@ parameters and optimizer states after several updates for equality with the per-
 
 Scope: SB3's ``MlpPolicy`` for A2C with a ``Discrete`` action space, a flat ``Box``
 observation, separate actor and critic layers and the same architecture for every model
-(``batchable`` says why not otherwise). PPO and ``sharing: shared`` use the per-model path.
+(``why_not_batchable`` says why not otherwise). PPO and ``sharing: shared`` use the
+per-model path.
 """
 
 from __future__ import annotations
@@ -59,7 +60,7 @@ from dronesearch.agents.masked import (
     _explained_variance,
 )
 
-__all__ = ["BatchedTeam", "ModelNonFiniteError", "batchable"]
+__all__ = ["BatchedTeam", "ModelNonFiniteError", "why_not_batchable"]
 
 
 class ModelNonFiniteError(NonFiniteError):
@@ -92,7 +93,7 @@ def _mlp_layers(seq: th.nn.Module, prefix: str) -> list[Layer] | None:
     return layers
 
 
-def batchable(models: list[OnPolicyAlgorithm]) -> str | None:
+def why_not_batchable(models: list[OnPolicyAlgorithm]) -> str | None:
     """Why these models cannot share one batched forward (None: they can)."""
     if not models:
         return "no models"
@@ -171,7 +172,7 @@ class BatchedTeam:
     """
 
     def __init__(self, models: list[OnPolicyAlgorithm]) -> None:
-        why = batchable(models)
+        why = why_not_batchable(models)
         if why is not None:
             raise ValueError(f"models cannot be batched: {why}")
         self.models = models

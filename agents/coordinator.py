@@ -57,7 +57,7 @@ from stable_baselines3.common.logger import KVWriter, Logger, TensorBoardOutputF
 from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 from stable_baselines3.common.utils import obs_as_tensor
 
-from dronesearch.agents.batched import BatchedTeam, ModelNonFiniteError, batchable
+from dronesearch.agents.batched import BatchedTeam, ModelNonFiniteError, why_not_batchable
 from dronesearch.agents.config import LearnerConfig
 from dronesearch.agents.factory import make_model
 from dronesearch.agents.lockstep import (
@@ -208,7 +208,7 @@ class Coordinator:
         learners); None: one call per model.
         """
         lc = self.learner
-        if not lc.batched_team or lc.sharing != "independent" or batchable(self.models):
+        if not lc.batched_team or lc.sharing != "independent" or why_not_batchable(self.models):
             return None
         return BatchedTeam(self.models)
 

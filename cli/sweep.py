@@ -111,4 +111,4 @@ def print_plan(sweep: Sweep, out: Path, only: Callable[[str], bool] | None = Non
         print(f"  {task.trial_id:<{width}}  {state}")
     counts = {s: states.count(s) for s in ("new", "resume", "failed", "done")}
     print("  " + ", ".join(f"{n} {s}" for s, n in counts.items()))
-    check_stale(tasks)  # a run would refuse these: so does the dry run, naming them
+    check_stale(tasks, stale)  # a run would refuse these: so does the dry run, naming them

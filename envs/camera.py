@@ -76,14 +76,13 @@ def probe_axis(index: np.ndarray, n: int, side_m: float, wall: bool) -> np.ndarr
 def cell_probes(cfg: WorldConfig) -> np.ndarray:
     """(rows * cols, 2) the points the camera must see to sweep each cell, row-major.
 
-    ``observation.coverage_probe``: the centres (``cell_centres``), or with ``wall`` the
-    edge cells' points on the wall.
+    ``observation.coverage_probe``: the centres, or with ``wall`` the edge cells' points on the
+    wall; the same float32 coordinates ``CoverageStencil`` tests.
     """
-    if cfg.observation.coverage_probe == "centre":
-        return cell_centres(cfg)
+    wall = cfg.observation.coverage_probe == "wall"
     rows, cols = cfg.grid_shape
-    px = probe_axis(np.arange(cols), cols, cfg.area_width_m, wall=True)
-    py = probe_axis(np.arange(rows), rows, cfg.area_height_m, wall=True)
+    px = probe_axis(np.arange(cols), cols, cfg.area_width_m, wall)
+    py = probe_axis(np.arange(rows), rows, cfg.area_height_m, wall)
     gx, gy = np.meshgrid(px, py)
     return np.stack([gx.ravel(), gy.ravel()], axis=1)
 

@@ -255,9 +255,13 @@ def stale_trials(tasks: list[TrialTask]) -> dict[str, str]:
     return stale
 
 
-def check_stale(tasks: list[TrialTask]) -> None:
-    """Refuse to mix results: an existing trial folder must have been run with the same config."""
-    stale = stale_trials(tasks)
+def check_stale(tasks: list[TrialTask], stale: dict[str, str] | None = None) -> None:
+    """Refuse to mix results: an existing trial folder must have been run with the same config.
+
+    ``stale``: ``stale_trials(tasks)`` if the caller has it already (each trial's record is
+    read once).
+    """
+    stale = stale_trials(tasks) if stale is None else stale
     if stale:
         listed = "; ".join(f"{t} (differs in {d})" for t, d in list(stale.items())[:5])
         raise UserError(

@@ -15,7 +15,7 @@ import pytest
 import torch as th
 from stable_baselines3 import A2C
 
-from dronesearch.agents.batched import BatchedTeam, batchable
+from dronesearch.agents.batched import BatchedTeam, why_not_batchable
 from dronesearch.agents.config import LearnerConfig
 from dronesearch.agents.coordinator import Coordinator, NonFiniteError
 from dronesearch.envs.config import WorldConfig
@@ -189,7 +189,7 @@ def test_per_model_path_for_ppo_shared_and_off():
     ):
         assert Coordinator(w, learner(**kw), 2, seed=0).batched is None
     ppo = Coordinator(w, learner(algo="PPO", n_epochs=1, batch_size=16), 2, seed=0)
-    assert "masked A2C" in str(batchable(ppo.models))
+    assert "masked A2C" in str(why_not_batchable(ppo.models))
     with pytest.raises(ValueError, match="cannot be batched"):
         BatchedTeam(ppo.models)
 
