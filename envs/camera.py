@@ -59,30 +59,37 @@ def cell_centres(cfg: WorldConfig) -> np.ndarray:
     return np.stack([gx.ravel(), gy.ravel()], axis=1).astype(np.float32)
 
 
-def probe_axis(index: np.ndarray, n: int, side_m: float, wall: bool) -> np.ndarray:
+def probe_axis(
+    index: np.ndarray, n: int, side_m: float, wall: bool, inset_m: float = 0.0
+) -> np.ndarray:
     """float32 probe coordinate along one axis of the cells ``index`` (of ``n`` over ``side_m``).
 
-    The cell's centre, or with ``wall`` the wall itself for the first and last cell (a
-    single cell keeps its centre: it touches both walls).
+    The cell's centre, or with ``wall`` a point ``inset_m`` inside the wall for the first and
+    last cell (a single cell keeps its centre: it touches both walls).
     """
     cell = np.float32(side_m / n)
     probe = (index + 0.5).astype(np.float32) * cell
     if wall and n > 1:
-        probe = np.where(index == 0, np.float32(0), probe)
-        probe = np.where(index == n - 1, np.float32(side_m), probe)
+        probe = np.where(index == 0, np.float32(inset_m), probe)
+        probe = np.where(index == n - 1, np.float32(side_m - inset_m), probe)
     return probe.astype(np.float32)
+
+
+def _probe_args(cfg: WorldConfig) -> tuple[bool, float]:
+    """(wall probes on, their inset) from ``cfg.observation``."""
+    return cfg.observation.coverage_probe == "wall", cfg.observation.coverage_wall_inset_m
 
 
 def cell_probes(cfg: WorldConfig) -> np.ndarray:
     """(rows * cols, 2) the points the camera must see to sweep each cell, row-major.
 
     ``observation.coverage_probe``: the centres, or with ``wall`` the edge cells' points on the
-    wall; the same float32 coordinates ``CoverageStencil`` tests.
+    wall (``coverage_wall_inset_m`` inside it); the same float32 coordinates ``CoverageStencil`` tests.
     """
-    wall = cfg.observation.coverage_probe == "wall"
+    wall, inset = _probe_args(cfg)
     rows, cols = cfg.grid_shape
-    px = probe_axis(np.arange(cols), cols, cfg.area_width_m, wall)
-    py = probe_axis(np.arange(rows), rows, cfg.area_height_m, wall)
+    px = probe_axis(np.arange(cols), cols, cfg.area_width_m, wall, inset)
+    py = probe_axis(np.arange(rows), rows, cfg.area_height_m, wall, inset)
     gx, gy = np.meshgrid(px, py)
     return np.stack([gx.ravel(), gy.ravel()], axis=1)
 
@@ -115,12 +122,12 @@ class CoverageStencil:
         self.d_row, self.d_col = dr.ravel(), dc.ravel()
         # Probe coordinates of every row and column the window can reach, looked up by index
         # + pad (a wall probe lies within reach of a drone in its cell too: the window holds).
-        wall = cfg.observation.coverage_probe == "wall"
+        wall, inset = _probe_args(cfg)
         self.pad_r, self.pad_c = int(-dr.min()) + 1, int(-dc.min()) + 1
         rows_i = np.arange(-self.pad_r, self.rows + self.pad_r + 1)
         cols_i = np.arange(-self.pad_c, self.cols + self.pad_c + 1)
-        self.probe_y = probe_axis(rows_i, self.rows, cfg.area_height_m, wall)
-        self.probe_x = probe_axis(cols_i, self.cols, cfg.area_width_m, wall)
+        self.probe_y = probe_axis(rows_i, self.rows, cfg.area_height_m, wall, inset)
+        self.probe_x = probe_axis(cols_i, self.cols, cfg.area_width_m, wall, inset)
 
     def swept(
         self, pos: np.ndarray, yaw_cs: np.ndarray, looking: np.ndarray

@@ -17,6 +17,7 @@ MAX_COVERAGE_CELLS = 100_000
 
 FeatureName = Literal["paper", "time", "coverage", "frontier", "wind"]
 CoverageProbe = Literal["centre", "wall"]
+FrontierTarget = Literal["centre", "probe"]
 StartPattern = Literal["corner", "random", "edge"]
 TargetMotionModel = Literal["static", "random_walk", "bounce"]
 MAX_TARGET_SPEED_MPS = 100.0
@@ -82,7 +83,14 @@ class ObservationConfig(_Strict):
     their point on the wall (the corner cells at the corner), inner cells at their centre.
     With ``centre`` a target within about 2 m of a wall lies in a cell marked swept although
     no camera has seen it, so the ``frontier`` features never send a drone back there. The
-    ``frontier`` features point at the cell's centre either way."""
+    ``frontier`` features point at the cell's centre unless ``frontier_target: probe``."""
+    coverage_wall_inset_m: float = Field(0.0, ge=0.0)
+    """With ``coverage_probe: wall``, how far inside the wall an edge cell's probe lies, metres
+    (0: on the wall; a corner cell's probe is this far from both walls). Below half a cell."""
+    frontier_target: FrontierTarget = "centre"
+    """Where the ``frontier`` features point: the nearest unswept cell's ``centre``, or its
+    ``probe`` point (the point that sweeps it; the same as the centre with ``coverage_probe:
+    centre``)."""
     wall_distance_cap_m: float = Field(10.0, gt=0.0, le=10_000.0)
     """Wall distances are capped at this many metres and divided by it."""
 
@@ -90,6 +98,16 @@ class ObservationConfig(_Strict):
     def _unique_features(self) -> ObservationConfig:
         if len(set(self.features)) != len(self.features):
             raise ValueError(f"features must not repeat, got {self.features}")
+        return self
+
+    @model_validator(mode="after")
+    def _inset_needs_wall_probes(self) -> ObservationConfig:
+        if self.coverage_wall_inset_m > 0 and self.coverage_probe != "wall":
+            raise ValueError(
+                f"coverage_wall_inset_m = {self.coverage_wall_inset_m} moves the wall probes, "
+                f"but coverage_probe is {self.coverage_probe!r}: set coverage_probe to 'wall' "
+                "or the inset to 0"
+            )
         return self
 
 
@@ -268,6 +286,18 @@ class WorldConfig(_Strict):
                 f"observation.coverage_cell_m = {self.observation.coverage_cell_m} cuts the "
                 f"{self.area_width_m} x {self.area_height_m} m area into {rows * cols:,} "
                 f"coverage cells (at most {MAX_COVERAGE_CELLS:,}): use larger cells"
+            )
+        return self
+
+    @model_validator(mode="after")
+    def _inset_fits_a_cell(self) -> WorldConfig:
+        rows, cols = self.grid_shape
+        half = min(self.area_width_m / cols, self.area_height_m / rows) / 2
+        inset = self.observation.coverage_wall_inset_m
+        if inset >= half:
+            raise ValueError(
+                f"observation.coverage_wall_inset_m = {inset} must be below half a coverage "
+                f"cell ({half:g} m with coverage_cell_m = {self.observation.coverage_cell_m})"
             )
         return self
 

@@ -25,8 +25,9 @@ index  name            min   max   meaning
 wall, column 0 at the west wall): 1 if this drone's own camera has swept the cell's centre (its
 probe point, ``observation.coverage_probe``) in this episode. ``frontier`` adds four values
 from the same memory, for a policy that searches closed-loop: ``frontier_cos`` and
-``frontier_sin`` (in [-1, 1]), the direction from the drone to the centre of the nearest cell
-its own camera has not swept (with ``observation.coverage_probe: wall`` an edge cell counts as
+``frontier_sin`` (in [-1, 1]), the direction from the drone to the centre (or with
+``observation.frontier_target: probe`` the probe point) of the nearest cell its own camera
+has not swept (with ``observation.coverage_probe: wall`` an edge cell counts as
 swept only once the camera has seen its point on the wall); ``frontier_distance`` (in [0, 1]),
 that distance over the area's diagonal; ``swept_fraction`` (in [0, 1]), the share of
 cells it has swept. With every cell swept the first three are 0.
@@ -42,7 +43,7 @@ from typing import Protocol
 
 import numpy as np
 
-from dronesearch.envs.camera import cell_centres
+from dronesearch.envs.camera import cell_centres, cell_probes
 from dronesearch.envs.config import WorldConfig
 
 
@@ -186,10 +187,10 @@ class ObservationBuilder:
         self.zero, self.two = np.float32(0), np.float32(2)  # numpy scalars are cheaper in ufuncs
         self.paper_only = cfg.observation.features == ["paper"]
         if "frontier" in cfg.observation.features:
-            # The centres even with wall probes: pointing a drone at a probe on the wall sent it
-            # out of the area (docs/REPRODUCTION.md, the wall probe); at the centre it is 2.5 m
-            # in and turns its camera to the wall.
-            centres = cell_centres(cfg)  # (cells, 2)
+            # The centres by default, even with wall probes: pointing a drone at a probe on the
+            # wall sent it out of the area (docs/REPRODUCTION.md, the wall probe).
+            probe = cfg.observation.frontier_target == "probe"
+            centres = cell_probes(cfg) if probe else cell_centres(cfg)  # (cells, 2)
             self.centres_x, self.centres_y = centres[:, 0].copy(), centres[:, 1].copy()
             self.inv_diag = np.float32(1.0 / np.hypot(cfg.area_width_m, cfg.area_height_m))
             self.inv_cells = np.float32(1.0 / len(centres))
