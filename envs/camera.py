@@ -84,7 +84,8 @@ def cell_probes(cfg: WorldConfig) -> np.ndarray:
     """(rows * cols, 2) the points the camera must see to sweep each cell, row-major.
 
     ``observation.coverage_probe``: the centres, or with ``wall`` the edge cells' points on the
-    wall (``coverage_wall_inset_m`` inside it); the same float32 coordinates ``CoverageStencil`` tests.
+    wall (``coverage_wall_inset_m`` inside it); the same float32 coordinates
+    ``CoverageStencil`` tests.
     """
     wall, inset = _probe_args(cfg)
     rows, cols = cfg.grid_shape

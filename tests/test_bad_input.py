@@ -160,6 +160,28 @@ RANGES = [
         ["train", SMOKE, "--set", "world.observation.coverage_probe=corner"],
         "world.observation.coverage_probe: 'corner'",
     ),
+    (
+        "inset-without-wall-probes",
+        ["train", SMOKE, "--set", "world.observation.coverage_wall_inset_m=1.0"],
+        "coverage_wall_inset_m = 1.0 moves the wall probes, but coverage_probe is 'centre'",
+    ),
+    (
+        "inset-beyond-half-a-cell",
+        [
+            "train",
+            SMOKE,
+            "--set",
+            "world.observation.coverage_probe=wall",
+            "--set",
+            "world.observation.coverage_wall_inset_m=2.5",
+        ],
+        "coverage_wall_inset_m = 2.5 must be below half a coverage cell (2.5 m",
+    ),
+    (
+        "unknown-frontier-target",
+        ["train", SMOKE, "--set", "world.observation.frontier_target=wall"],
+        "world.observation.frontier_target: 'wall'",
+    ),
     ("negative-config-seed", ["train", SMOKE, "--set", "seed=-1"], "seed: -1"),
     (
         "eval-episodes-set-zero",

@@ -230,9 +230,14 @@ def test_targets_are_uniform_over_the_whole_area():
 
 
 # ------------------------------------------------------------------------------ coverage
-@pytest.mark.parametrize("probe", ["centre", "wall"])
-def test_coverage_stencil_equals_testing_every_cell(probe):
-    obs = {"features": ["paper", "coverage"], "coverage_cell_m": 3.0, "coverage_probe": probe}
+@pytest.mark.parametrize(("probe", "inset"), [("centre", 0.0), ("wall", 0.0), ("wall", 1.2)])
+def test_coverage_stencil_equals_testing_every_cell(probe, inset):
+    obs = {
+        "features": ["paper", "coverage"],
+        "coverage_cell_m": 3.0,
+        "coverage_probe": probe,
+        "coverage_wall_inset_m": inset,
+    }
     cfg = WorldConfig(observation=obs)
     rng = np.random.default_rng(7)
     m, n = 300, 3
@@ -259,6 +264,16 @@ def test_wall_probes_lie_on_the_walls_and_centres_inside():
     assert np.all(probes[0, :, 1] == 0.0) and np.all(probes[-1, :, 1] == 45.0)
     assert np.all(probes[:, 0, 0] == 0.0) and np.all(probes[:, -1, 0] == 60.0)
     assert probes[0, 0].tolist() == [0.0, 0.0] and probes[-1, -1].tolist() == [60.0, 45.0]
+
+
+def test_inset_wall_probes_lie_the_inset_inside_the_walls():
+    obs = {"features": ["paper"], "coverage_probe": "wall", "coverage_wall_inset_m": 1.5}
+    probes = cell_probes(WorldConfig(observation=obs)).reshape(9, 12, 2)
+    centres = cell_centres(WorldConfig()).reshape(9, 12, 2)
+    assert np.array_equal(probes[1:-1, 1:-1], centres[1:-1, 1:-1])
+    assert np.all(probes[0, :, 1] == 1.5) and np.all(probes[-1, :, 1] == 43.5)
+    assert np.all(probes[:, 0, 0] == 1.5) and np.all(probes[:, -1, 0] == 58.5)
+    assert probes[0, 0].tolist() == [1.5, 1.5] and probes[0, 5].tolist() == [27.5, 1.5]
 
 
 def test_an_edge_cell_is_swept_only_once_the_camera_reaches_the_wall():

@@ -120,6 +120,28 @@ def test_frontier_points_at_the_nearest_cell_this_drone_has_not_swept():
     assert o[2, i["swept_fraction"]] == 1.0
 
 
+@pytest.mark.parametrize(("target", "expected"), [("centre", (2.5, 2.5)), ("probe", (1.0, 1.0))])
+def test_frontier_points_at_the_probe_with_frontier_target_probe(target, expected):
+    obs = {
+        "features": ["paper", "frontier"],
+        "coverage_probe": "wall",
+        "coverage_wall_inset_m": 1.0,
+        "frontier_target": target,
+    }
+    cfg = WorldConfig(observation=obs)
+    w = BatchedSearchWorld(cfg, 1, seed=0, autoreset=False)
+    i = {s.name: s.index for s in observation_layout(cfg)}
+    assert w.coverage is not None
+    w.coverage[:] = True
+    w.coverage[0, 0, 0] = False  # the south-west corner cell, probed at (1, 1)
+    w.pos[0, 0] = [10.0, 10.0]
+    o = build_observations(w)[0, 0]
+    dx, dy = expected[0] - 10.0, expected[1] - 10.0
+    dist = np.hypot(dx, dy)
+    assert o[[i["frontier_cos"], i["frontier_sin"]]] == pytest.approx([dx / dist, dy / dist])
+    assert o[i["frontier_distance"]] == pytest.approx(dist / 75.0)
+
+
 def test_frontier_keeps_the_coverage_memory_and_stays_in_bounds():
     cfg = WorldConfig(observation={"features": ["paper", "time", "frontier"]})
     w = BatchedSearchWorld(cfg, 4, seed=3)
