@@ -74,10 +74,11 @@ class LearnerConfig(_Strict):
     gae_lambda: float = Field(1.0, ge=0.0, le=1.0)
     ent_coef: float = Field(0.001, ge=0.0)
     """Entropy bonus weight (at the start of training, if ``ent_coef_final`` is set)."""
-    ent_coef_final: float | None = Field(None, ge=0.0)
+    ent_coef_final: float | None = Field(None, ge=-1.0)
     """If set, the entropy weight goes linearly from ``ent_coef`` to this over the run's
     ``train.total_steps`` (a sharper policy at the end; set by the coordinator before each
-    update, as SB3 has no entropy schedule)."""
+    update, as SB3 has no entropy schedule). Below 0 the bonus turns into a penalty late in
+    the run, pushing each policy toward its greedy action (what greedy evaluation plays)."""
     vf_coef: float = Field(1.0, ge=0.0)
     max_grad_norm: float | None = Field(0.5, gt=0.0)
     """Clip the gradient of each update to this global L2 norm (SB3's default, 0.5). ``null``:
