@@ -79,6 +79,9 @@ class LearnerConfig(_Strict):
     ``train.total_steps`` (a sharper policy at the end; set by the coordinator before each
     update, as SB3 has no entropy schedule). Below 0 the bonus turns into a penalty late in
     the run, pushing each policy toward its greedy action (what greedy evaluation plays)."""
+    ent_coef_end_fraction: float = Field(1.0, gt=0.0, le=1.0)
+    """The share of ``train.total_steps`` after which the entropy weight has reached
+    ``ent_coef_final`` and stays there (1.0: at the end of the run)."""
     vf_coef: float = Field(1.0, ge=0.0)
     max_grad_norm: float | None = Field(0.5, gt=0.0)
     """Clip the gradient of each update to this global L2 norm (SB3's default, 0.5). ``null``:
@@ -180,7 +183,7 @@ class LearnerConfig(_Strict):
         """The entropy weight when ``progress_remaining`` (SB3's, 1 -> 0) of training is left."""
         if self.ent_coef_final is None:
             return self.ent_coef
-        done = 1.0 - progress_remaining
+        done = min(1.0, (1.0 - progress_remaining) / self.ent_coef_end_fraction)
         return self.ent_coef + (self.ent_coef_final - self.ent_coef) * done
 
     def sb3_kwargs(self) -> dict[str, Any]:

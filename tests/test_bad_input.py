@@ -182,6 +182,11 @@ RANGES = [
         ["train", SMOKE, "--set", "world.observation.frontier_target=wall"],
         "world.observation.frontier_target: 'wall'",
     ),
+    (
+        "entropy-penalty-too-strong",
+        ["train", SMOKE, "--set", "learner.ent_coef_final=-2"],
+        "learner.ent_coef_final: -2",
+    ),
     ("negative-config-seed", ["train", SMOKE, "--set", "seed=-1"], "seed: -1"),
     (
         "eval-episodes-set-zero",

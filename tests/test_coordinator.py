@@ -341,17 +341,20 @@ def test_tensorboard_prefixes(tmp_path):
     assert all(t.split("/")[0] in {"drone_0", "drone_1", "drone_2"} for t in tags)
 
 
-@pytest.mark.parametrize("sharing", ["independent", "shared"])
-def test_linear_schedules_reach_their_final_values(sharing):
+@pytest.mark.parametrize(
+    ("sharing", "ent_final"), [("independent", 0.0), ("shared", 0.0), ("independent", -0.01)]
+)
+def test_linear_schedules_reach_their_final_values(sharing, ent_final):
     """Learning rate (SB3's own schedule) and entropy weight (set by the coordinator) decay
-    linearly over the step budget; with no schedule they stay constant."""
+    linearly over the step budget, the entropy weight past 0 into a penalty if asked; with no
+    schedule they stay constant."""
     total = 4 * 8 * 10  # ten updates of 4 worlds x 8 steps
     lrn = learner(
         sharing=sharing,
         learning_rate_schedule="linear",
         learning_rate_final_fraction=0.1,
         ent_coef=0.02,
-        ent_coef_final=0.0,
+        ent_coef_final=ent_final,
     )
     coord = Coordinator(WORLD, lrn, n_worlds=4, seed=0, total_world_steps=total)
     rates, ents = [], []
@@ -362,7 +365,7 @@ def test_linear_schedules_reach_their_final_values(sharing):
         ents.append(model.ent_coef)
     assert rates == sorted(rates, reverse=True) and ents == sorted(ents, reverse=True)
     assert rates[0] < 1e-3 and rates[-1] == pytest.approx(1e-4, rel=1e-6)
-    assert ents[-1] == pytest.approx(0.0, abs=1e-12) and ents[0] < 0.02
+    assert ents[-1] == pytest.approx(ent_final, abs=1e-12) and ents[0] < 0.02
 
     flat = Coordinator(WORLD, learner(), n_worlds=4, seed=0, total_world_steps=total)
     flat.train_iteration()

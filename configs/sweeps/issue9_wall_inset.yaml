@@ -15,7 +15,7 @@ grid:
   world.observation.coverage_probe: [wall]
   world.observation.frontier_target: [probe]
   world.observation.coverage_wall_inset_m: [1.0, 1.5]
-seeds: [0, 1]
+seeds: [0, 1, 2, 3, 4]
 eval:
   episodes: 500
   policies: [learned, sweep]

@@ -2,7 +2,8 @@
 
 Plays its greedy policy and lists every target still unfound when an episode ends (at the
 step limit, or with every drone crashed): its position, its distance to the nearest wall,
-and which drones' own coverage memory marks its cell swept. Then it summarises the targets
+and which drones' own coverage memory marks its cell swept, and how much of its own memory
+each drone had swept by the end of those episodes. Then it summarises the targets
 found late (on step --late or after, counting steps from 1) the same way, and the steps to
 find every target. The episodes are played in batches of --worlds, so --episodes is rounded
 down to a multiple of it.
@@ -52,6 +53,7 @@ def main() -> None:
     cfg = loaded.world
     world = BatchedSearchWorld(cfg, n_worlds=args.worlds, autoreset=False, track_coverage=True)
     missed: list[tuple[float, float, float, list[int]]] = []
+    shares: list[float] = []  # at the end of an episode with a miss: each drone's swept share
     late: list[tuple[float, bool]] = []  # (distance to wall, cell already swept when found)
     steps: list[int] = []
     for chunk in range(max(1, args.episodes // args.worlds)):
@@ -76,6 +78,8 @@ def main() -> None:
             x, y = (float(v) for v in world.targets[b, k])
             swept_by = np.nonzero(world.coverage[b, :, cell_of(cfg, x, y)])[0].tolist()
             missed.append((x, y, to_wall(cfg, x, y), swept_by))
+        for b in np.nonzero((~world.found).any(axis=1))[0]:
+            shares += world.coverage[b].mean(axis=1).tolist()
     episodes = max(1, args.episodes // args.worlds) * args.worlds
     print(f"{episodes} episodes, {len(missed)} targets missed")
     print("     x      y  to wall  cell swept by drones")
@@ -86,6 +90,13 @@ def main() -> None:
         print(
             f"missed: within 2 m of a wall {np.mean(walls < 2.0):.0%}; in a cell some "
             f"drone's memory marks swept {np.mean([bool(m[3]) for m in missed]):.0%}"
+        )
+    if shares:
+        share = np.array(shares)
+        print(
+            f"episodes with a miss: each drone's own memory at the end {share.min():.0%}-"
+            f"{share.max():.0%} swept (mean {share.mean():.0%}), complete for "
+            f"{np.mean(share == 1.0):.0%} of the drones"
         )
     if late:
         walls, swept = np.array([m[0] for m in late]), np.array([m[1] for m in late])

@@ -1,0 +1,23 @@
+# Issue 9: with the inset wall probe (configs/sweeps/issue9_wall_inset.yaml) the sampled
+# policies end training better than fast.yaml's (final training return 2639-2647 against
+# 2616-2646) but their greedy teams fall behind them (2566-2616 on three seeds of five): the
+# policies end with 0.7-0.9 nats of entropy, so greedy play meets states training never did.
+# The learning rate decays to 0 with the entropy weight, so nothing sharpens the policy once
+# the bonus is gone (an entropy penalty did not either: configs/sweeps/issue9_sharpen.yaml).
+# Hypothesis: a learning-rate floor (20% of the initial rate at the end) lets the last part
+# of the run, with almost no entropy bonus, sharpen each policy so greedy play matches it.
+# Expected runtime on 2 cores (--workers 2): 2 trials of about 5 minutes per pair of seeds.
+#   dronesearch sweep configs/sweeps/issue9_wall_inset_lr_floor.yaml --workers 2
+name: issue9_wall_inset_lr_floor
+description: "fast.yaml, edge cells probed 1 m inside the wall, learning rate decaying to 20%"
+base: ../fast.yaml
+overrides:
+  world.observation.coverage_probe: wall
+  world.observation.frontier_target: probe
+  world.observation.coverage_wall_inset_m: 1.0
+grid:
+  learner.learning_rate_final_fraction: [0.2]
+seeds: [0, 1, 2, 3, 4]
+eval:
+  episodes: 500
+  policies: [learned, sweep]
