@@ -95,9 +95,23 @@ def test_learner_defaults_map_to_sb3_as_before():
     assert set(policy_kwargs(lc)) == {"net_arch", "activation_fn", "ortho_init"}
 
 
+def test_entropy_schedule_reaches_its_final_value_at_its_end_fraction():
+    from dronesearch.agents.config import LearnerConfig
+
+    lc = LearnerConfig(ent_coef=0.01, ent_coef_final=0.0, ent_coef_end_fraction=0.5)
+    # progress_remaining runs 1 -> 0 (SB3): half-way and after, the final weight
+    assert [lc.ent_coef_at(p) for p in (1.0, 0.75, 0.5, 0.2, 0.0)] == pytest.approx(
+        [0.01, 0.005, 0.0, 0.0, 0.0]
+    )
+    whole = LearnerConfig(ent_coef=0.01, ent_coef_final=-0.01)
+    assert [whole.ent_coef_at(p) for p in (1.0, 0.5, 0.0)] == pytest.approx([0.01, 0.0, -0.01])
+    assert LearnerConfig(ent_coef=0.01).ent_coef_at(0.0) == 0.01  # no schedule
+
+
 @pytest.mark.parametrize(
     ("overrides", "fragments"),
     [
+        (["learner.ent_coef_end_fraction=0"], ["learner.ent_coef_end_fraction", "greater than 0"]),
         (["learner.optimizer=adam", "learner.use_rms_prop=true"], ["optimizer", "use_rms_prop"]),
         (["learner.optimizer=rmsprop", "learner.use_rms_prop=false"], ["'rmsprop'", "false"]),
         (["learner.optimizer=adamw"], ["learner.optimizer", "'rmsprop', 'adam' or 'sgd'"]),
