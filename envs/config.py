@@ -15,7 +15,7 @@ from pydantic import BaseModel, ConfigDict, Field, StrictInt, field_validator, m
 MAX_COVERAGE_CELLS = 100_000
 """Every world keeps a coverage grid per drone; beyond this it outgrows memory and time."""
 
-FeatureName = Literal["paper", "time", "coverage", "frontier", "wind"]
+FeatureName = Literal["paper", "time", "coverage", "frontier", "frontier_bearing", "wind"]
 CoverageProbe = Literal["centre", "wall"]
 FrontierTarget = Literal["centre", "probe"]
 StartPattern = Literal["corner", "random", "edge"]
@@ -74,7 +74,8 @@ class ObservationConfig(_Strict):
     features: list[FeatureName] = Field(
         default_factory=lambda: list[FeatureName](["paper"]), min_length=1
     )
-    """Feature groups, in order: ``paper``, ``time``, ``coverage``, ``frontier``, ``wind``."""
+    """Feature groups, in order: ``paper``, ``time``, ``coverage``, ``frontier``,
+    ``frontier_bearing``, ``wind``."""
     coverage_cell_m: float = Field(5.0, ge=0.5, le=1000.0)
     """Side of one cell of the coverage memory grid, metres (60 x 45 m -> 12 x 9 cells)."""
     coverage_probe: CoverageProbe = "centre"

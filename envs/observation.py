@@ -31,6 +31,11 @@ has not swept (with ``observation.coverage_probe: wall`` an edge cell counts as
 swept only once the camera has seen its point on the wall); ``frontier_distance`` (in [0, 1]),
 that distance over the area's diagonal; ``swept_fraction`` (in [0, 1]), the share of
 cells it has swept. With every cell swept the first three are 0.
+``frontier_bearing`` adds ``frontier_bearing_cos`` and ``frontier_bearing_sin`` (in [-1, 1]):
+the direction to that same cell relative to the camera's yaw (cos 1: in the middle of the
+view; sin > 0: to its left, counter-clockwise), 0 with every cell swept. The world-frame
+direction and the yaw are both in the observation already, but turning toward the cell
+needs their cross product, which a ReLU network has to learn; this hands it over.
 ``wind`` adds ``wind_east`` and ``wind_north`` in [-2, 2]: the wind blowing in the drone's
 world on the last step (``world.wind``: mean plus gust, m/s) / commanded speed, clipped; 0
 without wind. The test ``tests/test_observation.py`` checks this table against the code.
@@ -102,7 +107,14 @@ FRONTIER_FEATURES: tuple[tuple[str, float, float], ...] = (
 )
 """The ``frontier`` group: the nearest cell this drone has not swept, and its share swept."""
 
-MEMORY_GROUPS = frozenset({"coverage", "frontier"})
+BEARING_FEATURES: tuple[tuple[str, float, float], ...] = (
+    ("frontier_bearing_cos", -1.0, 1.0),
+    ("frontier_bearing_sin", -1.0, 1.0),
+)
+"""The ``frontier_bearing`` group: the direction to the nearest unswept cell, in the camera's
+frame."""
+
+MEMORY_GROUPS = frozenset({"coverage", "frontier", "frontier_bearing"})
 """Feature groups read from each drone's swept-cell memory (the world keeps it for them)."""
 
 
@@ -142,6 +154,9 @@ def observation_layout(cfg: WorldConfig) -> list[FeatureSlot]:
                     add(f"coverage_r{r}_c{c}", group, 0.0, 1.0)
         elif group == "frontier":
             for name, low, high in FRONTIER_FEATURES:
+                add(name, group, low, high)
+        elif group == "frontier_bearing":
+            for name, low, high in BEARING_FEATURES:
                 add(name, group, low, high)
         elif group == "wind":
             add("wind_east", group, -2.0, 2.0)
@@ -186,7 +201,7 @@ class ObservationBuilder:
         self.per_target = np.full(cfg.n_targets, 1.0 / cfg.n_targets)
         self.zero, self.two = np.float32(0), np.float32(2)  # numpy scalars are cheaper in ufuncs
         self.paper_only = cfg.observation.features == ["paper"]
-        if "frontier" in cfg.observation.features:
+        if not {"frontier", "frontier_bearing"}.isdisjoint(cfg.observation.features):
             # The centres by default, even with wall probes: pointing a drone at a probe on the
             # wall sent it out of the area (docs/REPRODUCTION.md, the wall probe).
             probe = cfg.observation.frontier_target == "probe"
@@ -204,6 +219,7 @@ class ObservationBuilder:
         if self.paper_only:  # the common case, one copy fewer
             return np.ascontiguousarray(self._paper(world, sel, pos))
         out = np.empty((*pos.shape[:2], self.dim), dtype=np.float32)
+        frontier: np.ndarray | None = None  # computed once for both groups that read it
         i = 0
         for group in self.cfg.observation.features:
             if group == "paper":
@@ -218,9 +234,20 @@ class ObservationBuilder:
                 out[..., i : i + cells] = world.coverage[sel]
                 i += cells
             elif group == "frontier":
-                assert world.coverage is not None
-                out[..., i : i + len(FRONTIER_FEATURES)] = self._frontier(world.coverage[sel], pos)
+                if frontier is None:
+                    assert world.coverage is not None
+                    frontier = self._frontier(world.coverage[sel], pos)
+                out[..., i : i + len(FRONTIER_FEATURES)] = frontier
                 i += len(FRONTIER_FEATURES)
+            elif group == "frontier_bearing":
+                if frontier is None:
+                    assert world.coverage is not None
+                    frontier = self._frontier(world.coverage[sel], pos)
+                fc, fs = frontier[..., 0], frontier[..., 1]
+                yc, ys = world.yaw_cs[0][sel], world.yaw_cs[1][sel]
+                out[..., i] = fc * yc + fs * ys  # cos(direction - yaw)
+                out[..., i + 1] = fs * yc - fc * ys  # sin(direction - yaw)
+                i += len(BEARING_FEATURES)
             elif group == "wind":  # the same for every drone of a world
                 wind = np.clip(world.wind_mps[sel] * self.inv_speed, -self.two, self.two)
                 out[..., i : i + 2] = wind[:, None, :]

@@ -142,6 +142,29 @@ def test_frontier_points_at_the_probe_with_frontier_target_probe(target, expecte
     assert o[i["frontier_distance"]] == pytest.approx(dist / 75.0)
 
 
+def test_frontier_bearing_is_the_frontier_direction_in_the_camera_frame():
+    cfg = WorldConfig(observation={"features": ["paper", "frontier", "frontier_bearing"]})
+    w = BatchedSearchWorld(cfg, 1, seed=0, autoreset=False)
+    i = {s.name: s.index for s in observation_layout(cfg)}
+    assert w.coverage is not None
+    w.coverage[:] = True
+    w.coverage[0, 0, 5 * 12 + 7] = False  # centre (37.5, 27.5): due east of drone 0
+    w.pos[0, :] = [[32.5, 27.5], [10.0, 2.5], [30.0, 20.0]]
+    w.coverage[0, 1, 0] = False  # centre (2.5, 2.5): due west of drone 1
+    # drone 0 looks north (the cell is 90 degrees to its right), drone 1 looks west (at it)
+    yaw = np.array([np.pi / 2, np.pi, 0.0])
+    w.yaw_cs[:, 0, :] = np.stack([np.cos(yaw), np.sin(yaw)]).astype(np.float32)
+    o = build_observations(w)[0]
+    bearing = [i["frontier_bearing_cos"], i["frontier_bearing_sin"]]
+    assert o[0, bearing] == pytest.approx([0.0, -1.0], abs=1e-6)  # to the right: clockwise
+    assert o[1, bearing] == pytest.approx([1.0, 0.0], abs=1e-6)  # in the middle of the view
+    assert o[2, bearing] == pytest.approx([0.0, 0.0])  # every cell swept
+    # the frontier group itself is unchanged by the bearing beside it
+    alone = WorldConfig(observation={"features": ["paper", "frontier"]})
+    w.cfg = alone
+    assert np.array_equal(build_observations(w)[0][:, :16], o[:, :16])
+
+
 def test_frontier_keeps_the_coverage_memory_and_stays_in_bounds():
     cfg = WorldConfig(observation={"features": ["paper", "time", "frontier"]})
     w = BatchedSearchWorld(cfg, 4, seed=3)

@@ -1,0 +1,23 @@
+# Issue 9: why greedy teams miss targets that sampled ones find. In seed 2 of the inset-wall-
+# probe variant (configs/ablations/fast_wall_inset.yaml), every missed target of the first 100
+# greedy episodes lay in one interior cell, and drone 1 ended each of those episodes 4-7 m
+# from it, its own frontier pointing at that cell and its camera facing away, moving round it
+# for hundreds of steps (`python` analysis of the run's greedy episodes, docs/REPRODUCTION.md).
+# Turning toward the frontier needs the cross product of two world-frame directions (the
+# frontier's and the yaw's), which a ReLU network has to learn, and a greedy policy that has
+# not learned it well never turns; a sampled one turns by chance.
+# Hypothesis: handing over the frontier's bearing in the camera's frame (`frontier_bearing`:
+# cos and sin of the angle from the yaw to the nearest unswept cell) removes those loops.
+# On fast.yaml and on its wall-inset variant, seeds 0 and 1 first.
+# Expected runtime on 2 cores (--workers 2): 2 trials of about 5 minutes per pair.
+#   dronesearch sweep configs/sweeps/issue9_bearing.yaml --workers 2
+name: issue9_bearing
+description: "the frontier's bearing in the camera frame, fast.yaml and its wall-inset variant"
+grid:
+  base: [../fast.yaml, ../ablations/fast_wall_inset.yaml]
+overrides:
+  world.observation.features: [paper, time, frontier, frontier_bearing]
+seeds: [0, 1, 2, 3, 4]
+eval:
+  episodes: 500
+  policies: [learned, sweep]
