@@ -45,7 +45,6 @@ from __future__ import annotations
 
 import contextlib
 import copy
-import io
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -71,6 +70,7 @@ from dronesearch.agents.lockstep import (
     set_global_rng_state,
 )
 from dronesearch.agents.masked import MaskedRolloutBuffer, NonFiniteError
+from dronesearch.agents.resume import identity_today, model_counters, restore_model, save_model
 from dronesearch.agents.team import DronePolicy, LearnedTeam, MixedTeam, TeamPolicy
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import BatchedSearchWorld
@@ -424,27 +424,11 @@ class Coordinator:
         Models as SB3 zips with optimizers, their counters and last observations, world and
         views, normalisers, RNG states of numpy, torch and python.
         """
-        models, counters = [], []
-        for lrn in self._learners:
-            m, buf = lrn.model, io.BytesIO()
-            m.save(buf)
-            models.append(buf.getvalue())
-            counters.append(
-                {
-                    "num_timesteps": m.num_timesteps,
-                    "n_updates": m._n_updates,
-                    "last_obs": np.array(m._last_obs, copy=True),
-                    "last_episode_starts": np.array(m._last_episode_starts, copy=True),
-                    "ep_info_buffer": list(m.ep_info_buffer or []),
-                    "ep_success_buffer": list(m.ep_success_buffer or []),
-                    "progress_remaining": m._current_progress_remaining,
-                }
-            )
         return {
             "version": STATE_VERSION,
             "identity": self._identity(),
-            "models": models,
-            "counters": counters,
+            "models": [save_model(lrn.model) for lrn in self._learners],
+            "counters": [model_counters(lrn.model) for lrn in self._learners],
             "normalizers": [
                 lrn.normalizer.state_dict() if lrn.normalizer else None for lrn in self._learners
             ],
@@ -458,38 +442,15 @@ class Coordinator:
         """Restore a ``state_dict`` into this coordinator (built with the same arguments)."""
         if state.get("version") != STATE_VERSION:
             raise ValueError(f"unsupported coordinator state version {state.get('version')!r}")
-        mine, theirs = self._identity(), _today(state["identity"])
+        mine, theirs = self._identity(), identity_today(state["identity"])
         if mine != theirs:
             diff = sorted(k for k in mine if mine[k] != theirs.get(k))
             raise ValueError(f"state was saved by a coordinator with different {', '.join(diff)}")
         for lrn, blob, c in zip(self._learners, state["models"], state["counters"], strict=True):
-            m = lrn.model
-            m.set_parameters(io.BytesIO(blob), exact_match=True, device=m.device)  # type: ignore[arg-type]
-            m.num_timesteps, m._n_updates = c["num_timesteps"], c["n_updates"]
-            m._last_obs = c["last_obs"].copy()
-            m._last_episode_starts = c["last_episode_starts"].copy()
-            assert m.ep_info_buffer is not None and m.ep_success_buffer is not None
-            m.ep_info_buffer.clear()
-            m.ep_info_buffer.extend(c["ep_info_buffer"])
-            m.ep_success_buffer.clear()
-            m.ep_success_buffer.extend(c["ep_success_buffer"])
-            m._current_progress_remaining = c["progress_remaining"]
+            restore_model(lrn.model, blob, c)
         for lrn, ns in zip(self._learners, state["normalizers"], strict=True):
             if lrn.normalizer is not None and ns is not None:
                 lrn.normalizer.load_state_dict(ns)
         self.joint.load_state_dict(state["joint"])
         self.ticks, self.iteration = state["ticks"], state["iteration"]
         self._rng = copy.deepcopy(state["rng"])
-
-
-def _today(identity: dict[str, Any]) -> dict[str, Any]:
-    """A saved identity with its configs read through today's types.
-
-    A key added since, with its default, is no change (as
-    ``experiment.rundir.check_resumable`` does).
-    """
-    out = dict(identity)
-    for key, model in (("world", WorldConfig), ("learner", LearnerConfig)):
-        with contextlib.suppress(ValueError, TypeError):
-            out[key] = model.model_validate(out[key]).model_dump(mode="json")
-    return out
