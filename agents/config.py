@@ -76,9 +76,10 @@ class LearnerConfig(_Strict):
     """Entropy bonus weight (at the start of training, if ``ent_coef_final`` is set)."""
     ent_coef_final: float | None = Field(None, ge=-1.0)
     """If set, the entropy weight goes linearly from ``ent_coef`` to this over the run's
-    ``train.total_steps`` (a sharper policy at the end; set by the coordinator before each
-    update, as SB3 has no entropy schedule). Below 0 the bonus turns into a penalty late in
-    the run, pushing each policy toward its greedy action (what greedy evaluation plays)."""
+    ``train.total_steps`` (or its first ``ent_coef_end_fraction``): a sharper policy at the
+    end; set by the coordinator before each update, as SB3 has no entropy schedule. Below 0
+    the bonus turns into a penalty late in the run, pushing each policy toward its greedy
+    action (what greedy evaluation plays)."""
     ent_coef_end_fraction: float = Field(1.0, gt=0.0, le=1.0)
     """The share of ``train.total_steps`` after which the entropy weight has reached
     ``ent_coef_final`` and stays there (1.0: at the end of the run)."""
@@ -159,6 +160,15 @@ class LearnerConfig(_Strict):
                 )
             if self.loss_reduction != "mean":
                 raise ValueError(f"loss_reduction: {self.loss_reduction} is an A2C option")
+        return self
+
+    @model_validator(mode="after")
+    def _end_fraction_needs_a_schedule(self) -> LearnerConfig:
+        if self.ent_coef_end_fraction != 1.0 and self.ent_coef_final is None:
+            raise ValueError(
+                f"ent_coef_end_fraction = {self.ent_coef_end_fraction} ends an entropy schedule, "
+                "but ent_coef_final is unset (a constant weight): set ent_coef_final too"
+            )
         return self
 
     @property

@@ -5,7 +5,8 @@ also needs the counters ``learn()`` would carry from one call to the next: times
 updates (schedules and logging), the last observation and episode starts (the rollout goes
 on where it stopped), the episode-info buffers (rolling means) and the progress remaining
 (the learning-rate and entropy schedules). ``agents.coordinator.Coordinator.state_dict``
-stores these per model; ``identity_today`` compares a saved run's configs with today's.
+stores these per model; ``identity_today`` reads a saved run's configs through today's types
+so that the coordinator can compare them with its own.
 """
 
 from __future__ import annotations

@@ -99,7 +99,8 @@ class CoverageStencil:
     """The coverage cells a camera sweeps, testing only a window of cells around each drone.
 
     A cell is swept when its probe point (``cell_probes``: its centre, or for an edge cell
-    with ``coverage_probe: wall`` its point on the wall) lies in the sector (``Sector``). Any
+    with ``coverage_probe: wall`` its point on the wall, or ``coverage_wall_inset_m`` inside
+    it) lies in the sector (``Sector``). Any
     probe within ``range_m`` of a drone in cell (r0, c0) is in rows r0 + dr, columns c0 + dc
     for offsets in a fixed window, so only those (about 25 for the defaults, against 108
     cells) are tested.

@@ -293,9 +293,12 @@ class WorldConfig(_Strict):
     @model_validator(mode="after")
     def _inset_fits_a_cell(self) -> WorldConfig:
         rows, cols = self.grid_shape
-        half = min(self.area_width_m / cols, self.area_height_m / rows) / 2
+        # only an axis of more than one cell moves its edge probes (``camera.probe_axis``)
+        sides = [side / n for side, n in ((self.area_width_m, cols), (self.area_height_m, rows))]
+        half = min((cell for cell, n in zip(sides, (cols, rows), strict=True) if n > 1), default=0)
+        half /= 2
         inset = self.observation.coverage_wall_inset_m
-        if inset >= half:
+        if half > 0 and inset >= half:
             raise ValueError(
                 f"observation.coverage_wall_inset_m = {inset} must be below half a coverage "
                 f"cell ({half:g} m with coverage_cell_m = {self.observation.coverage_cell_m})"

@@ -205,10 +205,10 @@ class ObservationBuilder:
             # The centres by default, even with wall probes: pointing a drone at a probe on the
             # wall sent it out of the area (docs/REPRODUCTION.md, the wall probe).
             probe = cfg.observation.frontier_target == "probe"
-            centres = cell_probes(cfg) if probe else cell_centres(cfg)  # (cells, 2)
-            self.centres_x, self.centres_y = centres[:, 0].copy(), centres[:, 1].copy()
+            aims = cell_probes(cfg) if probe else cell_centres(cfg)  # (cells, 2)
+            self.aims_x, self.aims_y = aims[:, 0].copy(), aims[:, 1].copy()
             self.inv_diag = np.float32(1.0 / np.hypot(cfg.area_width_m, cfg.area_height_m))
-            self.inv_cells = np.float32(1.0 / len(centres))
+            self.inv_cells = np.float32(1.0 / len(aims))
             self.far = np.float32(1e12)  # beyond any squared distance inside the area
             self.tiny = np.float32(1e-12)
 
@@ -245,8 +245,9 @@ class ObservationBuilder:
                     frontier = self._frontier(world.coverage[sel], pos)
                 fc, fs = frontier[..., 0], frontier[..., 1]
                 yc, ys = world.yaw_cs[0][sel], world.yaw_cs[1][sel]
-                out[..., i] = fc * yc + fs * ys  # cos(direction - yaw)
-                out[..., i + 1] = fs * yc - fc * ys  # sin(direction - yaw)
+                # cos and sin of (direction - yaw), clipped: float32 rounding can pass 1
+                np.clip(fc * yc + fs * ys, -1, 1, out=out[..., i])
+                np.clip(fs * yc - fc * ys, -1, 1, out=out[..., i + 1])
                 i += len(BEARING_FEATURES)
             elif group == "wind":  # the same for every drone of a world
                 wind = np.clip(world.wind_mps[sel] * self.inv_speed, -self.two, self.two)
@@ -260,8 +261,8 @@ class ObservationBuilder:
         Swept cells are pushed out of reach by a large added distance instead of masked
         indexing (several times faster on these small arrays).
         """
-        dx = self.centres_x - pos[..., 0:1]  # (M, N, cells), drone -> cell centre
-        dy = self.centres_y - pos[..., 1:2]
+        dx = self.aims_x - pos[..., 0:1]  # (M, N, cells), drone -> the cell's aim point
+        dy = self.aims_y - pos[..., 1:2]
         d2 = dx * dx
         d2 += dy * dy
         d2 += coverage * self.far

@@ -112,6 +112,7 @@ def test_entropy_schedule_reaches_its_final_value_at_its_end_fraction():
     ("overrides", "fragments"),
     [
         (["learner.ent_coef_end_fraction=0"], ["learner.ent_coef_end_fraction", "greater than 0"]),
+        (["learner.ent_coef_end_fraction=0.5"], ["ent_coef_end_fraction = 0.5", "ent_coef_final"]),
         (["learner.optimizer=adam", "learner.use_rms_prop=true"], ["optimizer", "use_rms_prop"]),
         (["learner.optimizer=rmsprop", "learner.use_rms_prop=false"], ["'rmsprop'", "false"]),
         (["learner.optimizer=adamw"], ["learner.optimizer", "'rmsprop', 'adam' or 'sgd'"]),

@@ -276,6 +276,16 @@ def test_inset_wall_probes_lie_the_inset_inside_the_walls():
     assert probes[0, 0].tolist() == [1.5, 1.5] and probes[0, 5].tolist() == [27.5, 1.5]
 
 
+def test_the_inset_bound_ignores_a_one_cell_axis():
+    # 60 x 3 m with 5 m cells: one 3 m row (its probes stay at its centre), 12 columns of 5 m
+    obs = {"features": ["paper"], "coverage_probe": "wall", "coverage_wall_inset_m": 2.0}
+    narrow = {"area_width_m": 60.0, "area_height_m": 3.0, "start": "random", "start_margin_m": 1.0}
+    probes = cell_probes(WorldConfig(observation=obs, **narrow))
+    assert probes[0].tolist() == [2.0, 1.5] and probes[-1].tolist() == [58.0, 1.5]
+    with pytest.raises(ValueError, match="below half a coverage cell"):
+        WorldConfig(observation={**obs, "coverage_wall_inset_m": 2.5}, **narrow)
+
+
 def test_an_edge_cell_is_swept_only_once_the_camera_reaches_the_wall():
     # A drone 11 m north of the south wall, looking south: the bottom-row cell's centre
     # (2.5 m up, 8.5 m away) is in the camera's 10 m range, its point on the wall is not.

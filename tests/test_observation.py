@@ -165,8 +165,20 @@ def test_frontier_bearing_is_the_frontier_direction_in_the_camera_frame():
     assert np.array_equal(build_observations(w)[0][:, :16], o[:, :16])
 
 
-def test_frontier_keeps_the_coverage_memory_and_stays_in_bounds():
-    cfg = WorldConfig(observation={"features": ["paper", "time", "frontier"]})
+def test_frontier_bearing_alone_reads_the_memory_itself():
+    both = WorldConfig(observation={"features": ["paper", "frontier", "frontier_bearing"]})
+    alone = WorldConfig(observation={"features": ["paper", "frontier_bearing"]})
+    w = BatchedSearchWorld(both, 4, seed=2)
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        o = w.step(rng.integers(0, 6, size=(4, 3))).obs
+    w.cfg = alone
+    assert np.array_equal(build_observations(w), np.concatenate([o[..., :12], o[..., 16:]], -1))
+
+
+@pytest.mark.parametrize("features", [["time", "frontier"], ["frontier", "frontier_bearing"]])
+def test_frontier_keeps_the_coverage_memory_and_stays_in_bounds(features):
+    cfg = WorldConfig(observation={"features": ["paper", *features]})
     w = BatchedSearchWorld(cfg, 4, seed=3)
     low, high = w.obs_low, w.obs_high
     rng = np.random.default_rng(0)
@@ -174,7 +186,7 @@ def test_frontier_keeps_the_coverage_memory_and_stays_in_bounds():
     for _ in range(60):
         obs = w.step(rng.integers(0, 4, size=(4, 3))).obs
         assert np.all(obs >= low) and np.all(obs <= high)
-        swept.append(obs[..., -1].mean())
+        swept.append(obs[..., feature_index(cfg, "swept_fraction")].mean())
     assert swept[-1] > swept[0]  # the drones sweep new cells as they fly
 
 

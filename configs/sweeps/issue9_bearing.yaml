@@ -1,8 +1,8 @@
 # Issue 9: why greedy teams miss targets that sampled ones find. In seed 2 of the inset-wall-
-# probe variant (configs/ablations/fast_wall_inset.yaml), every missed target of the first 100
-# greedy episodes lay in one interior cell, and drone 1 ended each of those episodes 4-7 m
-# from it, its own frontier pointing at that cell and its camera facing away, moving round it
-# for hundreds of steps (`python` analysis of the run's greedy episodes, docs/REPRODUCTION.md).
+# probe variant (configs/ablations/fast_wall_inset.yaml), drone 1 ends every greedy episode
+# that misses a target (7 of the first 100) in the same circuit of moves and camera turns, its
+# own frontier 1-6 m away, and 5 of the 7 missed targets lie inside that circuit, which its
+# camera never turns to (`python docs/issue9_tail/loops.py RUN_DIR --show 7`).
 # Turning toward the frontier needs the cross product of two world-frame directions (the
 # frontier's and the yaw's), which a ReLU network has to learn, and a greedy policy that has
 # not learned it well never turns; a sampled one turns by chance.

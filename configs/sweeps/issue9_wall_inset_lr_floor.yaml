@@ -1,6 +1,6 @@
 # Issue 9: with the inset wall probe (configs/sweeps/issue9_wall_inset.yaml) the sampled
-# policies end training better than fast.yaml's (final training return 2639-2647 against
-# 2616-2646) but their greedy teams fall behind them (2566-2616 on three seeds of five): the
+# policies play better than fast.yaml's (2645.7 against 2639.3 on the paired episodes) but
+# their greedy teams fall behind them (2535.8-2615.7 on four seeds of five): the
 # policies end with 0.7-0.9 nats of entropy, so greedy play meets states training never did.
 # The learning rate decays to 0 with the entropy weight, so nothing sharpens the policy once
 # the bonus is gone (an entropy penalty did not either: configs/sweeps/issue9_sharpen.yaml).
