@@ -5,6 +5,8 @@
 # Hypothesis: the entropy weight reaching 0 at 60% of the budget leaves 40% of the run to
 # sharpen each policy on its own gradient, so that greedy play is the policy trained; on
 # fast.yaml and on its inset-wall-probe variant (whose sampled teams are the better ones).
+# Result (docs/REPRODUCTION.md): rejected; fast.yaml 2629.0 / 2521.9 (seeds 0 / 1), the inset
+# variant 2620.4 / 2228.1 (0.87 crashes / ep.).
 # Expected runtime on 2 cores (--workers 2): 2 trials of about 5 minutes per pair.
 #   dronesearch sweep configs/sweeps/issue9_entropy_early.yaml --workers 2
 name: issue9_entropy_early

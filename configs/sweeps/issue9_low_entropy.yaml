@@ -4,6 +4,8 @@
 # study on the config before the frontier features); a smaller bonus (0.005, still decaying
 # to 0) leaves sharper policies whose greedy play is closer to their sampled play, now that
 # the frontier features do part of the exploring. On fast.yaml and its wall-inset variant.
+# Result (docs/REPRODUCTION.md): rejected; fast.yaml 2078.6 / 2443.2 (seeds 0 / 1), the inset
+# variant 2600.3 / 2647.1.
 # Expected runtime on 2 cores (--workers 2): 2 trials of about 5 minutes per pair.
 #   dronesearch sweep configs/sweeps/issue9_low_entropy.yaml --workers 2
 name: issue9_low_entropy

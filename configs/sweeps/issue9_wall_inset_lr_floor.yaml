@@ -6,6 +6,8 @@
 # the bonus is gone (an entropy penalty did not either: configs/sweeps/issue9_sharpen.yaml).
 # Hypothesis: a learning-rate floor (20% of the initial rate at the end) lets the last part
 # of the run, with almost no entropy bonus, sharpen each policy so greedy play matches it.
+# Result (docs/REPRODUCTION.md): rejected; seeds 0 / 1 2592.0 / 2605.2 (the inset alone:
+# 2652.8 / 2566.3).
 # Expected runtime on 2 cores (--workers 2): 2 trials of about 5 minutes per pair of seeds.
 #   dronesearch sweep configs/sweeps/issue9_wall_inset_lr_floor.yaml --workers 2
 name: issue9_wall_inset_lr_floor
