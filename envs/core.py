@@ -90,6 +90,12 @@ class BatchedSearchWorld:
     The config is read once, here: change it by building a new world.
     """
 
+    REBUILT_FROM_CONFIG = ("cfg", "_stencil", "_camera", "_observe", "_state")
+    """Attributes that are functions of the config alone (the camera test, the stencil, the
+    observation and state builders): a checkpoint (``LockstepWorld.state_dict``) leaves them
+    out and a resumed world keeps its own, so that a run saved by older code resumes with
+    today's (a rename inside them would otherwise break the resume)."""
+
     def __init__(
         self,
         cfg: WorldConfig,

@@ -178,7 +178,11 @@ class LockstepWorld:
             teammates = None
         return copy.deepcopy(
             {
-                "world": {k: v for k, v in vars(self.world).items() if k != "cfg"},
+                "world": {
+                    k: v
+                    for k, v in vars(self.world).items()
+                    if k not in BatchedSearchWorld.REBUILT_FROM_CONFIG
+                },
                 "obs": self.obs,
                 "episode_start": self.episode_start,
                 "last": self.last,
@@ -204,6 +208,9 @@ class LockstepWorld:
                 f"state is of (worlds, drones) {world['pos'].shape[:2]}, this world "
                 f"{self.world.pos.shape[:2]}"
             )
+        # a checkpoint written before REBUILT_FROM_CONFIG existed still holds them: keep ours
+        for key in BatchedSearchWorld.REBUILT_FROM_CONFIG:
+            world.pop(key, None)
         self.world.__dict__.update(world)
         self.obs = state["obs"]
         self.episode_start = state["episode_start"]

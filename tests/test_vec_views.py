@@ -11,7 +11,7 @@ from stable_baselines3.common.vec_env import VecMonitor
 from dronesearch.agents.config import LearnerConfig
 from dronesearch.agents.factory import make_model
 from dronesearch.envs.config import WorldConfig
-from dronesearch.envs.core import BatchedSearchWorld
+from dronesearch.envs.core import BatchedSearchWorld, StepResult
 from dronesearch.envs.team_vec_env import TeamVecEnv
 from dronesearch.envs.vec_env import LockstepWorld
 
@@ -168,3 +168,27 @@ def test_a_crashed_drone_is_absorbed_until_its_world_ends():
     assert info[0]["TimeLimit.truncated"] is False and not info[0]["terminal_observation"].any()
     assert info[0]["episode"]["l"] == 40 and info[0]["episode"]["r"] <= -500
     assert out[1][3][0]["TimeLimit.truncated"] is True  # a flying drone bootstraps
+
+
+def test_a_checkpoint_leaves_out_the_config_helpers_and_an_older_one_still_resumes():
+    """The camera test, stencil and builders are rebuilt from the config: a state from code
+    whose helpers had other attributes (here: stand-ins with none) resumes with today's."""
+    cfg = WorldConfig(observation={"features": ["paper", "time", "frontier"]})
+    actions = np.random.default_rng(0).integers(0, 6, size=(30, 4, 3))
+
+    def step(world: LockstepWorld, t: int) -> StepResult:
+        for i in range(3):
+            world.submit(i, actions[t, :, i])
+        return world.step_if_ready(world.tick + 1)
+
+    a = LockstepWorld(BatchedSearchWorld(cfg, 4, seed=5))
+    for t in range(10):
+        step(a, t)
+    state = a.state_dict()
+    assert not set(BatchedSearchWorld.REBUILT_FROM_CONFIG) & set(state["world"])
+    stale = dict.fromkeys(("_observe", "_stencil"), object())
+    b = LockstepWorld(BatchedSearchWorld(cfg, 4, seed=99))
+    b.load_state_dict(dict(state, world={**state["world"], **stale}))
+    for t in range(10, 30):
+        ra, rb = step(a, t), step(b, t)
+        assert np.array_equal(ra.obs, rb.obs) and np.array_equal(ra.rewards, rb.rewards)
