@@ -10,9 +10,9 @@
 # cos and sin of the angle from the yaw to the nearest unswept cell) removes those loops.
 # On fast.yaml and on its wall-inset variant, seeds 0 and 1 first.
 # Result (docs/REPRODUCTION.md, "Making greedy play the policy that was trained"): rejected;
-# fast.yaml 2598.2 / 2622.7 (seeds 0 / 1), the inset variant 2648.9, 2606.3, 2577.8, 2140.9
-# (seeds 0-3). Trained at commit a203c4e, before the bearing was clipped to [-1, 1] against
-# float32 rounding (at most 4e-7).
+# fast.yaml 2598.2 / 2622.7 (seeds 0 / 1), the inset variant 2648.9, 2606.3, 2577.8, 2140.9,
+# 2633.8 (seeds 0-4). Seeds 0-3 trained at commit a203c4e, before the bearing was clipped to
+# [-1, 1] against float32 rounding (at most 4e-7); seed 4 was resumed after the clip.
 # Expected runtime on 2 cores (--workers 2): 2 trials of about 5 minutes per pair.
 #   dronesearch sweep configs/sweeps/issue9_bearing.yaml --workers 2
 name: issue9_bearing

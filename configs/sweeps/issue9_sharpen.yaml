@@ -6,8 +6,8 @@
 # Hypothesis: an entropy weight decaying past zero (0.0128 -> -0.004: a penalty over the last
 # quarter of the run) sharpens each policy toward its greedy action, so training meets and
 # removes those loops.
-# Result (docs/REPRODUCTION.md): rejected; seed 0 2570.2 (0.044 crashes / ep.), the entropy
-# at the end hardly moves (0.57 nats). Seeds 1-4 not run.
+# Result (docs/REPRODUCTION.md): rejected; seeds 0 / 1 2570.2 (0.044 crashes / ep.) / 2630.4,
+# the entropy at the end hardly moves (0.57 nats on seed 0). Seeds 2-4 not run.
 # Expected runtime on 2 cores (--workers 2): 2 trials of about 5 minutes per pair of seeds.
 #   dronesearch sweep configs/sweeps/issue9_sharpen.yaml --workers 2
 name: issue9_sharpen
