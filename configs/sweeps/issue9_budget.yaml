@@ -1,0 +1,14 @@
+# Issue 9: the control for configs/sweeps/issue9_wall_inset_budget.yaml: today's fast.yaml
+# (centre probes) at twice the budget (12 M world-steps, about 9 minutes, beyond the
+# 5-minute goal), on the same seeds.
+# Expected runtime on 2 cores (--workers 2): 2 trials of about 9-10 minutes, side by side.
+#   dronesearch sweep configs/sweeps/issue9_budget.yaml --workers 2
+name: issue9_budget
+description: "fast.yaml at 12 M world-steps"
+base: ../fast.yaml
+grid:
+  train.total_steps: [12000000]
+seeds: [1, 2]
+eval:
+  episodes: 500
+  policies: [learned, sweep]
