@@ -13,7 +13,7 @@ description: "the wall-inset variant of fast.yaml at 12 M world-steps"
 base: ../ablations/fast_wall_inset.yaml
 grid:
   train.total_steps: [12000000]
-seeds: [1, 2]
+seeds: [0, 1, 2, 3, 4]
 eval:
   episodes: 500
   policies: [learned, sweep]
