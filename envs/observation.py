@@ -201,7 +201,10 @@ class ObservationBuilder:
         self.per_target = np.full(cfg.n_targets, 1.0 / cfg.n_targets)
         self.zero, self.two = np.float32(0), np.float32(2)  # numpy scalars are cheaper in ufuncs
         self.paper_only = cfg.observation.features == ["paper"]
-        if not {"frontier", "frontier_bearing"}.isdisjoint(cfg.observation.features):
+        self.reads_frontier = not {"frontier", "frontier_bearing"}.isdisjoint(
+            cfg.observation.features
+        )
+        if self.reads_frontier:
             # The centres by default, even with wall probes: pointing a drone at a probe on the
             # wall sent it out of the area (docs/REPRODUCTION.md, the wall probe).
             probe = cfg.observation.frontier_target == "probe"
@@ -219,7 +222,10 @@ class ObservationBuilder:
         if self.paper_only:  # the common case, one copy fewer
             return np.ascontiguousarray(self._paper(world, sel, pos))
         out = np.empty((*pos.shape[:2], self.dim), dtype=np.float32)
-        frontier: np.ndarray | None = None  # computed once for both groups that read it
+        frontier = np.empty(0, dtype=np.float32)  # computed once for both groups that read it
+        if self.reads_frontier:
+            assert world.coverage is not None
+            frontier = self._frontier(world.coverage[sel], pos)
         i = 0
         for group in self.cfg.observation.features:
             if group == "paper":
@@ -234,15 +240,9 @@ class ObservationBuilder:
                 out[..., i : i + cells] = world.coverage[sel]
                 i += cells
             elif group == "frontier":
-                if frontier is None:
-                    assert world.coverage is not None
-                    frontier = self._frontier(world.coverage[sel], pos)
                 out[..., i : i + len(FRONTIER_FEATURES)] = frontier
                 i += len(FRONTIER_FEATURES)
             elif group == "frontier_bearing":
-                if frontier is None:
-                    assert world.coverage is not None
-                    frontier = self._frontier(world.coverage[sel], pos)
                 fc, fs = frontier[..., 0], frontier[..., 1]
                 yc, ys = world.yaw_cs[0][sel], world.yaw_cs[1][sel]
                 # cos and sin of (direction - yaw), clipped: float32 rounding can pass 1
