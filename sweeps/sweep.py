@@ -22,7 +22,6 @@ that fails is recorded and does not stop the others. The trial function is injec
 from __future__ import annotations
 
 import functools
-import shutil
 import signal
 import time
 import traceback
@@ -318,24 +317,11 @@ def record_failure(
 
 def train_and_evaluate(task: TrialTask) -> dict[str, Any]:
     """The real trial: train (or resume, or reuse a finished run), then evaluate."""
-    from dronesearch.train.run import resume_run, train_run  # lazy: heavy imports, worker only
+    from dronesearch.train.complete import complete_run  # lazy: heavy imports, worker only
 
     cfg = ExperimentConfig.model_validate(task.config)
     run_dir = task.trial_dir / RUN_DIR
-    status = rundir.run_status(run_dir)
-    if status == "completed":
-        pass  # only the evaluation is missing (it failed or was interrupted)
-    elif status == "diverged":  # deterministic: resuming would diverge at the same step
-        raise RuntimeError(
-            f"training diverged in an earlier attempt (see {run_dir / 'summary.json'}); "
-            "delete the trial folder to train it again"
-        )
-    elif rundir.has_checkpoint(run_dir):
-        resume_run(run_dir, progress=False, command=task.command)
-    else:
-        if run_dir.exists():  # started but killed before its first checkpoint
-            shutil.rmtree(run_dir)
-        train_run(cfg, run_dir=run_dir, progress=False, command=task.command)
+    complete_run(cfg, run_dir, command=task.command)
     metrics: dict[str, Any] = {"run_dir": str(run_dir), **training_summary(run_dir)}
     if task.eval.get("enabled", True):
         from dronesearch.eval.evaluate import evaluate_run  # lazy import: worker only

@@ -10,7 +10,8 @@ Layout of a study folder ``OUT/<name>/``::
 Resuming: the storage is opened with ``load_if_exists``, so rerunning the same command goes
 on where the study stopped: the study is done when ``trials`` trials are complete or pruned
 (a larger ``--trials`` continues it). A trial left running by a killed command is marked
-failed and its point is queued again (it trains anew). A rerun with another study file
+failed and its point is queued again: the retry resumes its runs from their last
+checkpoints (``sweeps.tune_trial``). A rerun with another study file
 (space, base, overrides, seeds, objective or pruning changed) is refused.
 
 Parallel trials: ``workers`` processes (the ``sweeps.backends`` process pool, or Ray on this

@@ -8,6 +8,11 @@ folder (``dronesearch eval`` reads it) plus ``objective.json``, the learned team
   decoded here, so ``trial.params`` shows the JSON and the config gets the value itself.
   The decoded point is kept in the trial's user attributes (``params``) with its resolved
   config (``config``, the first seed's) for ``best.yaml``.
+* Retries: a trial that a killed command left running is queued again under a new number
+  with ``retry_of`` (``sweeps.tune_storage.recover_stale``); the retry adopts that trial's
+  run folders (``train.complete.adopt_run``) and resumes each from its last checkpoint, or
+  reuses it if it had finished (``train.complete.complete_run``), so an interrupted trial
+  keeps what it had learned.
 * Objective: the mean over seeds of the learned team's mean team return on the study's
   ``objective`` episodes (``eval.evaluate.evaluate_config`` on the run's final models).
 * Pruning: ``PruningHook`` is the training run's ``on_iteration`` hook. At ``evaluations``
@@ -80,7 +85,7 @@ def objective(trial: optuna.Trial, study: Study, study_dir: Path) -> float:
 
     An invalid combination of sampled values raises ``ConfigError`` before any training.
     """
-    from dronesearch.train.run import train_run  # lazy: torch and SB3, worker only
+    from dronesearch.train.complete import adopt_run, complete_run  # lazy: worker only
 
     spec = study.spec
     params = suggest(trial, study)
@@ -88,15 +93,18 @@ def objective(trial: optuna.Trial, study: Study, study_dir: Path) -> float:
     source = f"{study.path}: trial {trial.number}"
     configs = [trial_config(study, params, seed, source) for seed in spec.seeds]
     trial.set_user_attr("config", configs[0].to_dict())
+    retry_of = trial.user_attrs.get("retry_of")
     values = []
     for index, (seed, cfg) in enumerate(zip(spec.seeds, configs, strict=True)):
         run_dir = trial_dir(study_dir, trial.number, seed)
+        if retry_of is not None:  # an interrupted trial's point: go on from its runs
+            adopt_run(trial_dir(study_dir, int(retry_of), seed), run_dir, cfg)
         hook = None
         if spec.prunes:
             assert spec.pruning is not None
             hook = PruningHook(trial, cfg, spec.pruning, spec.objective, index)
         command = ["dronesearch", "tune", str(study.path), f"(trial {trial.number}, seed {seed})"]
-        train_run(cfg, run_dir=run_dir, progress=False, command=command, on_iteration=hook)
+        complete_run(cfg, run_dir, command=command, on_iteration=hook)
         value = score(cfg, run_dir, spec.objective)
         trial.set_user_attr(f"value_seed{seed}", value)
         values.append(value)

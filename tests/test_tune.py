@@ -6,6 +6,8 @@ Every training here is the smoke world for a few hundred world-steps (about a se
 from __future__ import annotations
 
 import csv
+import os
+import signal
 import textwrap
 from pathlib import Path
 
@@ -15,12 +17,13 @@ import yaml
 
 from dronesearch.cli import main as cli
 from dronesearch.experiment.config import load_config
-from dronesearch.experiment.errors import ConfigError
-from dronesearch.experiment.rundir import read_metrics
+from dronesearch.experiment.errors import ConfigError, TrainingInterruptedError
+from dronesearch.experiment.rundir import has_checkpoint, read_metrics, run_status
 from dronesearch.sweeps.study_spec import load_study, trial_config
 from dronesearch.sweeps.tune import run_study
 from dronesearch.sweeps.tune_storage import open_study
 from dronesearch.sweeps.tune_trial import PruningHook, suggest, trial_dir
+from dronesearch.train.complete import adopt_run
 from dronesearch.train.run import train_run
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -192,6 +195,48 @@ def test_a_trial_left_running_is_queued_again(tmp_path):
     retry = opt.trials[1]
     assert retry.user_attrs["retry_of"] == killed.number
     assert retry.user_attrs["params"] == params
+
+
+def test_an_interrupted_trial_resumes_from_its_checkpoint(tmp_path):
+    """The retry of a trial interrupted mid-run goes on from its checkpoint, and ends where
+    an uninterrupted run of the same point ends (metrics equal, wall times aside)."""
+    space = "space:\n  learner.learning_rate: {type: float, low: 3.0e-4, high: 3.0e-3}\n"
+    study = load_study(write_study(tmp_path, space=space, pruning="null"))
+    study_dir = tmp_path / "studies" / "tiny"
+    study_dir.mkdir(parents=True)
+    opt = open_study(study, study_dir)
+    killed = opt.ask()  # the command is killed mid-trial: the trial stays RUNNING
+    cfg = trial_config(study, suggest(killed, study), 0, "test")
+    first = trial_dir(study_dir, killed.number, 0)
+
+    def ctrl_c(progress):
+        if progress.world_steps >= 160 and not progress.finished:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    with pytest.raises(TrainingInterruptedError):
+        train_run(cfg, run_dir=first, progress=False, on_iteration=ctrl_c)
+    assert has_checkpoint(first) and run_status(first) is None
+
+    outcome = run_study(study, tmp_path / "studies", trials=1, progress=False)
+    assert outcome.counts["COMPLETE"] == 1 and outcome.counts["FAIL"] == 1
+    retry = opt.trials[1]
+    assert retry.user_attrs["retry_of"] == killed.number
+    resumed = trial_dir(study_dir, retry.number, 0)
+    assert not first.exists() and run_status(resumed) == "completed"
+    assert len(yaml.safe_load((resumed / "meta.json").read_text())["resumed_utc"]) == 1
+    reference = train_run(cfg, run_dir=tmp_path / "reference", progress=False)
+    assert metrics(resumed) == metrics(reference)
+
+
+def test_a_run_of_another_config_is_not_adopted(tmp_path):
+    cfg = load_config(SMOKE, ["train.total_steps=64", "train.final_eval_episodes=0"])
+    old = train_run(cfg, run_dir=tmp_path / "old", progress=False)
+    other = cfg.model_copy(update={"seed": cfg.seed + 1})
+    assert not adopt_run(old, tmp_path / "new", other)
+    assert not adopt_run(tmp_path / "missing", tmp_path / "new", cfg)
+    assert old.exists() and not (tmp_path / "new").exists()
+    assert adopt_run(old, tmp_path / "new", cfg)
+    assert not old.exists() and run_status(tmp_path / "new") == "completed"
 
 
 # ------------------------------------------------------------------------ pruning
