@@ -15,7 +15,9 @@ from pydantic import BaseModel, ConfigDict, Field, StrictInt, field_validator, m
 MAX_COVERAGE_CELLS = 100_000
 """Every world keeps a coverage grid per drone; beyond this it outgrows memory and time."""
 
-FeatureName = Literal["paper", "time", "coverage", "frontier", "frontier_bearing", "wind"]
+FeatureName = Literal[
+    "paper", "time", "coverage", "frontier", "frontier_bearing", "stagnation", "wind"
+]
 CoverageProbe = Literal["centre", "wall"]
 FrontierTarget = Literal["centre", "probe"]
 StartPattern = Literal["corner", "random", "edge"]
@@ -75,7 +77,7 @@ class ObservationConfig(_Strict):
         default_factory=lambda: list[FeatureName](["paper"]), min_length=1
     )
     """Feature groups, in order: ``paper``, ``time``, ``coverage``, ``frontier``,
-    ``frontier_bearing``, ``wind``."""
+    ``frontier_bearing``, ``stagnation``, ``wind``."""
     coverage_cell_m: float = Field(5.0, ge=0.5, le=1000.0)
     """Side of one cell of the coverage memory grid, metres (60 x 45 m -> 12 x 9 cells)."""
     coverage_probe: CoverageProbe = "centre"
@@ -92,6 +94,9 @@ class ObservationConfig(_Strict):
     """Where the ``frontier`` features point: the nearest unswept cell's ``centre``, or its
     ``probe`` point (the point that sweeps it; the same as the centre with ``coverage_probe:
     centre``)."""
+    stagnation_steps: int = Field(100, ge=1, le=1_000_000)
+    """The ``stagnation`` feature, steps since the drone's own memory last gained a cell,
+    is divided by this and capped at 1."""
     wall_distance_cap_m: float = Field(10.0, gt=0.0, le=10_000.0)
     """Wall distances are capped at this many metres and divided by it."""
 

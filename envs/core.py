@@ -188,6 +188,10 @@ class BatchedSearchWorld:
         self.coverage: np.ndarray | None = None
         if self._stencil is not None:
             self.coverage = np.zeros((b, n, self._stencil.n_cells), dtype=bool)
+        self.steps_since_new_cell: np.ndarray | None = None
+        """(B, N) steps since each drone's memory last gained a cell (``stagnation`` only)."""
+        if "stagnation" in self.cfg.observation.features:
+            self.steps_since_new_cell = np.zeros((b, n), dtype=FLOAT)
 
     def reset(self, seed: int | None = None) -> np.ndarray:
         """Start a new episode in every world; returns observations (B, N, D)."""
@@ -252,6 +256,8 @@ class BatchedSearchWorld:
         if self.coverage is not None:
             self.coverage[idx] = False
             self._sweep_coverage(np.ones((m, n), dtype=bool), idx)
+        if self.steps_since_new_cell is not None:
+            self.steps_since_new_cell[idx] = 0.0
 
     # ------------------------------------------------------------------------------- step
     def validate_actions(self, actions: np.ndarray) -> np.ndarray:
@@ -406,12 +412,21 @@ class BatchedSearchWorld:
         self.estimates[wi, ti, 1] = origin[:, 1] + rng_m * np.sin(bearing)
 
     def _sweep_coverage(self, looking: np.ndarray, idx: np.ndarray | None = None) -> None:
-        """Add the cells whose probe point lies in each looking drone's camera sector."""
+        """Add the cells whose probe point lies in each looking drone's camera sector.
+
+        With ``stagnation``, a step of the whole batch (``idx`` None) also counts the steps
+        since each looking drone's memory last gained a cell.
+        """
         assert self.coverage is not None and self._stencil is not None
         sel = slice(None) if idx is None else idx
         world, drone, cell = self._stencil.swept(self.pos[sel], self.yaw_cs[:, sel], looking)
         if idx is not None:
             world = idx[world]
+        since = self.steps_since_new_cell
+        if since is not None and idx is None:
+            new = ~self.coverage[world, drone, cell]
+            since += looking
+            since[world[new], drone[new]] = 0.0
         self.coverage[world, drone, cell] = True
 
     def episode_stats(self, idx: np.ndarray) -> dict[str, np.ndarray]:

@@ -36,6 +36,11 @@ the direction to that same cell relative to the camera's yaw (cos 1: in the midd
 view; sin > 0: to its left, counter-clockwise), 0 with every cell swept. The world-frame
 direction and the yaw are both in the observation already, but turning toward the cell
 needs their cross product, which a ReLU network has to learn; this hands it over.
+``stagnation`` adds ``steps_since_new_cell`` (in [0, 1]): the steps since this drone's own
+memory last gained a cell (0 on the step it does, and at the start), over
+``observation.stagnation_steps``, capped at 1. A deterministic policy whose observation
+repeats goes round the same loop for ever; this value grows while a drone goes round
+without sweeping anything new, so what it sees changes and it can learn to leave.
 ``wind`` adds ``wind_east`` and ``wind_north`` in [-2, 2]: the wind blowing in the drone's
 world on the last step (``world.wind``: mean plus gust, m/s) / commanded speed, clipped; 0
 without wind. The test ``tests/test_observation.py`` checks this table against the code.
@@ -73,6 +78,8 @@ class WorldArrays(Protocol):
     """(B,) steps taken in the episode."""
     coverage: np.ndarray | None
     """(B, N, cells) each drone's swept cells, if ``coverage`` or ``frontier`` is on."""
+    steps_since_new_cell: np.ndarray | None
+    """(B, N) steps since each drone's memory last gained a cell, if ``stagnation`` is on."""
     wind_mps: np.ndarray
     """(B, 2) the wind (east, north) of the last step, m/s."""
 
@@ -114,7 +121,7 @@ BEARING_FEATURES: tuple[tuple[str, float, float], ...] = (
 """The ``frontier_bearing`` group: the direction to the nearest unswept cell, in the camera's
 frame."""
 
-MEMORY_GROUPS = frozenset({"coverage", "frontier", "frontier_bearing"})
+MEMORY_GROUPS = frozenset({"coverage", "frontier", "frontier_bearing", "stagnation"})
 """Feature groups read from each drone's swept-cell memory (the world keeps it for them)."""
 
 
@@ -158,6 +165,8 @@ def observation_layout(cfg: WorldConfig) -> list[FeatureSlot]:
         elif group == "frontier_bearing":
             for name, low, high in BEARING_FEATURES:
                 add(name, group, low, high)
+        elif group == "stagnation":
+            add("steps_since_new_cell", group, 0.0, 1.0)
         elif group == "wind":
             add("wind_east", group, -2.0, 2.0)
             add("wind_north", group, -2.0, 2.0)
@@ -199,6 +208,7 @@ class ObservationBuilder:
         self.inv_cap = np.float32(1.0 / cfg.observation.wall_distance_cap_m)
         self.inv_speed = np.float32(1.0 / cfg.speed_mps)
         self.per_target = np.full(cfg.n_targets, 1.0 / cfg.n_targets)
+        self.inv_stagnation = np.float32(1.0 / cfg.observation.stagnation_steps)
         self.zero, self.two = np.float32(0), np.float32(2)  # numpy scalars are cheaper in ufuncs
         self.paper_only = cfg.observation.features == ["paper"]
         self.reads_frontier = not {"frontier", "frontier_bearing"}.isdisjoint(
@@ -249,6 +259,11 @@ class ObservationBuilder:
                 np.clip(fc * yc + fs * ys, -1, 1, out=out[..., i])
                 np.clip(fs * yc - fc * ys, -1, 1, out=out[..., i + 1])
                 i += len(BEARING_FEATURES)
+            elif group == "stagnation":
+                assert world.steps_since_new_cell is not None
+                since = world.steps_since_new_cell[sel] * self.inv_stagnation
+                np.minimum(since, 1, out=out[..., i])
+                i += 1
             elif group == "wind":  # the same for every drone of a world
                 wind = np.clip(world.wind_mps[sel] * self.inv_speed, -self.two, self.two)
                 out[..., i : i + 2] = wind[:, None, :]

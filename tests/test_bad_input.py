@@ -183,6 +183,11 @@ RANGES = [
         "world.observation.frontier_target: 'wall'",
     ),
     (
+        "stagnation-steps-zero",
+        ["train", SMOKE, "--set", "world.observation.stagnation_steps=0"],
+        "world.observation.stagnation_steps: 0",
+    ),
+    (
         "entropy-penalty-too-strong",
         ["train", SMOKE, "--set", "learner.ent_coef_final=-2"],
         "learner.ent_coef_final: -2",

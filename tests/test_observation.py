@@ -176,6 +176,34 @@ def test_frontier_bearing_alone_reads_the_memory_itself():
     assert np.array_equal(build_observations(w), np.concatenate([o[..., :12], o[..., 16:]], -1))
 
 
+def test_stagnation_counts_the_steps_since_the_drones_memory_last_grew():
+    """Against a recount from the memory itself: a looking drone whose swept cells did not
+    grow adds a step, one whose did is at 0, a world that ends starts again at 0."""
+    cfg = WorldConfig(
+        max_steps=40, observation={"features": ["paper", "stagnation"], "stagnation_steps": 8}
+    )
+    w = BatchedSearchWorld(cfg, 6, seed=4)
+    i = feature_index(cfg, "steps_since_new_cell")
+    assert observation_layout(cfg)[i].low == 0 and observation_layout(cfg)[i].high == 1
+    assert w.coverage is not None and w.steps_since_new_cell is not None
+    rng = np.random.default_rng(0)
+    expected = np.zeros((6, 3))
+    grew_some = stalled_long = False
+    for _ in range(120):
+        before = w.coverage.sum(axis=2)
+        # mostly camera turns in place, so that drones stall as well as sweep
+        res = w.step(rng.choice(6, size=(6, 3), p=[0.05, 0.05, 0.05, 0.05, 0.6, 0.2]))
+        grew = w.coverage.sum(axis=2) > before
+        looking = res.acted & ~res.crashed
+        expected = np.where(grew, 0.0, expected + looking)
+        expected[res.terminated | res.truncated] = 0.0  # the world reset: a new episode
+        assert np.array_equal(w.steps_since_new_cell, expected)
+        assert np.array_equal(res.obs[..., i], np.minimum(expected / 8, 1).astype(np.float32))
+        grew_some |= bool(grew.any())
+        stalled_long |= bool((expected > 8).any())
+    assert grew_some and stalled_long  # both cases were exercised
+
+
 @pytest.mark.parametrize("features", [["time", "frontier"], ["frontier", "frontier_bearing"]])
 def test_frontier_keeps_the_coverage_memory_and_stays_in_bounds(features):
     cfg = WorldConfig(observation={"features": ["paper", *features]})

@@ -1,0 +1,20 @@
+# Issue 9: where greedy teams miss a target they go round the same loop for hundreds of
+# steps (docs/issue9_tail/loops.py), in near ties (margins.py), and the inset variant's seed 4
+# still does at 12 M world-steps (greedy 2557.0 against sampled 2644.3). A deterministic
+# policy whose observation repeats cannot leave a loop. Hypothesis: the `stagnation` feature
+# (steps since the drone's own memory last gained a cell, / 100, capped at 1) changes what a
+# looping drone sees, so greedy play can learn to leave; own memory only, so still DA2C.
+# The inset variant plus the feature, on the inset's worst greedy seeds at 6 M (1 and 2:
+# 2566.3 / 2569.6) and at 12 M (4: 2557.0).
+# Expected runtime on 2 cores (--workers 2): 3 trials of about 4-5 minutes, two side by side,
+# on the machine of docs/REPRODUCTION.md's tables (24 k world-steps/s for fast.yaml).
+#   dronesearch sweep configs/sweeps/issue9_stagnation.yaml --workers 2
+name: issue9_stagnation
+description: "the wall-inset variant of fast.yaml with the stagnation feature"
+base: ../ablations/fast_wall_inset.yaml
+grid:
+  world.observation.features: [[paper, time, frontier, stagnation]]
+seeds: [1, 2, 4]
+eval:
+  episodes: 500
+  policies: [learned, sweep]
