@@ -6,7 +6,8 @@
 # sampled 2651.5 / 2639.3 at 6 M).
 # Result (docs/REPRODUCTION.md, "The budget is what the greedy teams lack"): confirmed on both
 # seeds: greedy 2661.3 / 2657.0 (99.6% / 99.8% finding every target), 500-506 s of training;
-# seeds 0 / 3 then 2657.6 / 2658.4: 2658.6 over seeds 0-3. Seed 4 not run.
+# seeds 0 / 3 then 2657.6 / 2658.4: 2658.6 over seeds 0-3. Seed 4 does not follow: greedy
+# 2557.0 (sampled 2644.3), so 2638.3 over the five seeds.
 # Expected runtime on 2 cores (--workers 2): 2 trials of about 9-10 minutes, side by side.
 #   dronesearch sweep configs/sweeps/issue9_wall_inset_budget.yaml --workers 2
 name: issue9_wall_inset_budget

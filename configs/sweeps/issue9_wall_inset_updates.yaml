@@ -5,6 +5,9 @@
 # the samples (the companion issue9_wall_inset_worlds.yaml doubles the samples per update
 # at the same number of updates). Run on the inset's two worst greedy seeds at 6 M (1 and 2:
 # 2566.3 / 2569.6).
+# Result (docs/REPRODUCTION.md "Samples or updates?"): greedy 2627.7 / 2612.5 (sampled
+# 2617.4 / 2626.4), 99.2% / 97.0% finding every target, in 212 / 174 steps: no greedy gap,
+# but slow searches; rejected.
 # Expected runtime on 2 cores (--workers 2): 2 trials of about 4-5 minutes side by side on
 # the machine of docs/REPRODUCTION.md's tables (24 k world-steps/s for fast.yaml).
 #   dronesearch sweep configs/sweeps/issue9_wall_inset_updates.yaml --workers 2

@@ -5,6 +5,9 @@
 # many world-steps per second as 64 (`python`-level overhead per tick is shared by more
 # worlds), so 12 M costs 1.5x the time of 6 M on 64 worlds, not 2x.
 # Run on the inset's two worst greedy seeds at 6 M (1 and 2: 2566.3 / 2569.6).
+# Result (docs/REPRODUCTION.md "Samples or updates?"): seed 1 greedy 2647.3 (sampled 2648.2),
+# 99.6% finding every target but in 161 steps (the sweep: 114): safe, slow, below 2650.
+# Seed 2 not run.
 # Expected runtime on 2 cores (--workers 2): 2 trials of about 6-7 minutes side by side on
 # the machine of docs/REPRODUCTION.md's tables (24 k world-steps/s for fast.yaml).
 #   dronesearch sweep configs/sweeps/issue9_wall_inset_worlds.yaml --workers 2
