@@ -4,9 +4,12 @@
 # policy whose observation repeats cannot leave a loop. Hypothesis: the `stagnation` feature
 # (steps since the drone's own memory last gained a cell, / 100, capped at 1) changes what a
 # looping drone sees, so greedy play can learn to leave; own memory only, so still DA2C.
-# The inset variant plus the feature, on the inset's worst greedy seeds at 6 M (1 and 2:
-# 2566.3 / 2569.6) and at 12 M (4: 2557.0).
-# Expected runtime on 2 cores (--workers 2): 3 trials of about 4-5 minutes, two side by side,
+# The inset variant plus the feature, first on the inset's worst greedy seeds at 6 M (1 and
+# 2: 2566.3 / 2569.6), then on all five (= configs/ablations/fast_wall_inset_stagnation.yaml).
+# Result (docs/REPRODUCTION.md "A way out of the loop"): greedy 2651.9, 2646.3, 2655.0,
+# 2648.8, 2644.9 (seeds 0-4): 2649.4 +- 4.1, 98.6-99.6% of episodes finding every target,
+# at most 0.004 crashes per episode; the inset variant alone: 2588.0.
+# Expected runtime on 2 cores (--workers 2): 5 trials of about 4-5 minutes, two side by side,
 # on the machine of docs/REPRODUCTION.md's tables (24 k world-steps/s for fast.yaml).
 #   dronesearch sweep configs/sweeps/issue9_stagnation.yaml --workers 2
 name: issue9_stagnation
@@ -14,7 +17,7 @@ description: "the wall-inset variant of fast.yaml with the stagnation feature"
 base: ../ablations/fast_wall_inset.yaml
 grid:
   world.observation.features: [[paper, time, frontier, stagnation]]
-seeds: [1, 2, 4]
+seeds: [0, 1, 2, 3, 4]
 eval:
   episodes: 500
   policies: [learned, sweep]
