@@ -40,7 +40,8 @@ needs their cross product, which a ReLU network has to learn; this hands it over
 memory last gained a cell (0 on the step it does, and at the start), over
 ``observation.stagnation_steps``, capped at 1. A deterministic policy whose observation
 repeats goes round the same loop for ever; this value grows while a drone goes round
-without sweeping anything new, so what it sees changes and it can learn to leave.
+without sweeping anything new, so what it sees changes and it can learn to leave (it keeps
+counting once the drone has swept every cell).
 ``wind`` adds ``wind_east`` and ``wind_north`` in [-2, 2]: the wind blowing in the drone's
 world on the last step (``world.wind``: mean plus gust, m/s) / commanded speed, clipped; 0
 without wind. The test ``tests/test_observation.py`` checks this table against the code.

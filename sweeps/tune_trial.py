@@ -94,11 +94,16 @@ def objective(trial: optuna.Trial, study: Study, study_dir: Path) -> float:
     configs = [trial_config(study, params, seed, source) for seed in spec.seeds]
     trial.set_user_attr("config", configs[0].to_dict())
     retry_of = trial.user_attrs.get("retry_of")
+    if retry_of is not None:  # an interrupted trial's point: every seed goes on from its run
+        for seed, cfg in zip(spec.seeds, configs, strict=True):
+            adopt_run(
+                trial_dir(study_dir, int(retry_of), seed),
+                trial_dir(study_dir, trial.number, seed),
+                cfg,
+            )
     values = []
     for index, (seed, cfg) in enumerate(zip(spec.seeds, configs, strict=True)):
         run_dir = trial_dir(study_dir, trial.number, seed)
-        if retry_of is not None:  # an interrupted trial's point: go on from its runs
-            adopt_run(trial_dir(study_dir, int(retry_of), seed), run_dir, cfg)
         hook = None
         if spec.prunes:
             assert spec.pruning is not None

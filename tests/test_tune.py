@@ -17,13 +17,13 @@ import yaml
 
 from dronesearch.cli import main as cli
 from dronesearch.experiment.config import load_config
-from dronesearch.experiment.errors import ConfigError, TrainingInterruptedError
+from dronesearch.experiment.errors import ConfigError, TrainingInterruptedError, UserError
 from dronesearch.experiment.rundir import has_checkpoint, read_metrics, run_status
 from dronesearch.sweeps.study_spec import load_study, trial_config
 from dronesearch.sweeps.tune import run_study
 from dronesearch.sweeps.tune_storage import open_study
 from dronesearch.sweeps.tune_trial import PruningHook, suggest, trial_dir
-from dronesearch.train.complete import adopt_run
+from dronesearch.train.complete import adopt_run, complete_run
 from dronesearch.train.run import train_run
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -237,6 +237,9 @@ def test_a_run_of_another_config_is_not_adopted(tmp_path):
     assert old.exists() and not (tmp_path / "new").exists()
     assert adopt_run(old, tmp_path / "new", cfg)
     assert not old.exists() and run_status(tmp_path / "new") == "completed"
+    assert complete_run(cfg, tmp_path / "new") == "reused"
+    with pytest.raises(UserError, match="holds a run of another config"):
+        complete_run(other, tmp_path / "new")  # a leftover is never scored as another point
 
 
 # ------------------------------------------------------------------------ pruning

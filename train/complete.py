@@ -35,8 +35,11 @@ def complete_run(
       cleared first).
 
     A run that diverged raises ``RuntimeError``: training is deterministic, so resuming it
-    would diverge at the same step; deleting the folder trains it again.
+    would diverge at the same step; deleting the folder trains it again. A folder holding a
+    run of another config (a leftover of another sweep or study) raises ``UserError``.
     """
+    if rundir.is_run_dir(run_dir) and rundir.read_config(run_dir).to_dict() != cfg.to_dict():
+        raise UserError(f"{run_dir} holds a run of another config; delete it or use another --out")
     status = rundir.run_status(run_dir)
     if status == "completed":
         return "reused"
