@@ -9,7 +9,8 @@
 # Result (docs/REPRODUCTION.md "A way out of the loop"): greedy 2651.9, 2646.3, 2655.0,
 # 2648.8, 2644.9 (seeds 0-4): 2649.4 +- 4.1, 98.6-99.6% of episodes finding every target,
 # at most 0.004 crashes per episode; the inset variant alone: 2588.0.
-# Expected runtime on 2 cores (--workers 2): 5 trials of about 4-5 minutes, two side by side,
+# Seeds 5 and 6 (`--only '*seed=[56]'`): 2642.5, 2651.8; seeds 0-6: 2648.7 +- 4.4.
+# Expected runtime on 2 cores (--workers 2): 7 trials of about 4-5 minutes, two side by side,
 # on the machine of docs/REPRODUCTION.md's tables (24 k world-steps/s for fast.yaml).
 #   dronesearch sweep configs/sweeps/issue9_stagnation.yaml --workers 2
 name: issue9_stagnation
@@ -17,7 +18,7 @@ description: "the wall-inset variant of fast.yaml with the stagnation feature"
 base: ../ablations/fast_wall_inset.yaml
 grid:
   world.observation.features: [[paper, time, frontier, stagnation]]
-seeds: [0, 1, 2, 3, 4]
+seeds: [0, 1, 2, 3, 4, 5, 6]
 eval:
   episodes: 500
   policies: [learned, sweep]
