@@ -38,7 +38,7 @@ def complete_run(
     would diverge at the same step; deleting the folder trains it again. A folder holding a
     run of another config (a leftover of another sweep or study) raises ``UserError``.
     """
-    if rundir.is_run_dir(run_dir) and rundir.read_config(run_dir).to_dict() != cfg.to_dict():
+    if rundir.is_run_dir(run_dir) and not _trains(run_dir, cfg):
         raise UserError(f"{run_dir} holds a run of another config; delete it or use another --out")
     status = rundir.run_status(run_dir)
     if status == "completed":
@@ -68,11 +68,15 @@ def adopt_run(old: Path, new: Path, cfg: ExperimentConfig) -> bool:
     if new.exists() or not rundir.is_run_dir(old):
         return False
     try:
-        same = rundir.read_config(old).to_dict() == cfg.to_dict()
+        if not _trains(old, cfg):
+            return False
     except UserError:  # an unreadable config: train afresh, keep the old folder as it is
-        return False
-    if not same:
         return False
     new.parent.mkdir(parents=True, exist_ok=True)
     old.rename(new)
     return True
+
+
+def _trains(run_dir: Path, cfg: ExperimentConfig) -> bool:
+    """Whether the run folder's resolved config is ``cfg`` (``UserError`` if unreadable)."""
+    return rundir.read_config(run_dir).to_dict() == cfg.to_dict()
