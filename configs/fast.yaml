@@ -17,7 +17,18 @@
 #   Own memory only: no drone sees another's (no communication), so this is still DA2C;
 #   with paper + time alone the greedy team misses a target in one episode of five
 #   (configs/ablations/fast_time_only.yaml, docs/REPRODUCTION.md);
-# - a budget of 6 M world-steps: under 5 minutes of training on this 2-core machine.
+# - the coverage memory's edge cells probed 1 m inside the wall, and the `frontier` features
+#   pointing at that probe: a cell along a wall counts as swept only once the drone has flown
+#   close enough to see a target there (probed at its centre, the strips along the walls stay
+#   open and the drones do not go back for the targets in them:
+#   configs/ablations/fast_centre_probe.yaml, 2637.6 greedy over five seeds);
+# - the `stagnation` feature: the steps since the drone's own memory last gained a cell, / 100,
+#   capped at 1. A greedy drone whose observation repeats goes round the same loop for ever;
+#   this value grows while it does, so what it sees changes (with the inset memory alone:
+#   2588.0, configs/ablations/fast_wall_inset.yaml). Own memory only: still DA2C;
+# - a budget of 6 M world-steps (256-262 s of training for the centre-probe config on the
+#   machine of docs/REPRODUCTION.md's tables; this config costs the same per world-step).
+# Greedy 2649.4 +- 4.1 over seeds 0-4 (configs/sweeps/issue9_stagnation.yaml).
 name: fast
 seed: 0
 world:
@@ -28,7 +39,10 @@ world:
   n_targets: 3
   start: corner
   observation:
-    features: [paper, time, frontier]
+    features: [paper, time, frontier, stagnation]
+    coverage_probe: wall
+    coverage_wall_inset_m: 1.0
+    frontier_target: probe
 learner:
   algo: A2C
   sharing: independent

@@ -20,18 +20,19 @@ FAST = Path(__file__).resolve().parent.parent / "configs" / "fast.yaml"
 
 @pytest.mark.slow
 def test_fast_config_learns_to_search_the_paper_world(tmp_path: Path) -> None:
-    # Seed 0 of configs/sweeps/issue9_entropy_decay.yaml (today's fast.yaml) scored 2637.3
-    # greedy on 500 episodes (98.2% finding every target, no crash), and 2624.3 with 97% on
-    # the 100 episodes this test plays (`dronesearch eval RUN --episodes 100`); without the
-    # frontier features the same seed scored 2255.1, with a constant entropy weight seed 3
-    # scored 2363.8. The thresholds leave room for four more missed episodes in the 100
-    # (another machine's floating point) and at most one crash.
+    # Seed 0 of configs/sweeps/issue9_stagnation.yaml (today's fast.yaml) scored 2651.9
+    # greedy on 500 episodes (99.2% finding every target, no crash) and 2667.8 with 100% on
+    # the 100 episodes this test plays (`dronesearch eval RUN --episodes 100`). On those 100,
+    # seeds 1-4 scored 2656.3, 2650.0, 2644.1, 2636.7 (98-100%), so another machine's floating
+    # point, which makes another run, still passes. The fast config before the wall-inset
+    # memory and the stagnation feature (ablations/fast_centre_probe.yaml) scored 2624.3 with
+    # 97% there, and the inset memory alone has seeds whose greedy teams loop (2566.3 on 500).
     cfg = load_config(FAST, ["train.final_eval_episodes=0"])
     run = train_run(cfg, tmp_path, progress=False)
     summary = evaluate_run(run, ["learned", "wall_avoiding"], episodes=100, write=False)
     learned = summary["policies"]["learned"]
     baseline = summary["policies"]["wall_avoiding"]
-    assert learned["team_return"]["mean"] > 2580
-    assert learned["success_rate"] >= 0.93
+    assert learned["team_return"]["mean"] > 2625
+    assert learned["success_rate"] >= 0.97
     assert learned["team_return"]["mean"] > baseline["team_return"]["mean"] + 1500
     assert learned["crashes_per_episode"] < 0.02

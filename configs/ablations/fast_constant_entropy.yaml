@@ -1,5 +1,5 @@
-# fast.yaml with the frontier features and a constant entropy weight (kept for the ablation in
-# docs/REPRODUCTION.md): today's fast.yaml decays the entropy weight to 0 over the budget.
+# fast.yaml of 2026-12-15 (ablations/fast_centre_probe.yaml) with a constant entropy weight
+# (kept for the ablation in docs/REPRODUCTION.md): that config decays it to 0 over the budget.
 name: fast_constant_entropy
 seed: 0
 world:

@@ -1,7 +1,8 @@
-# fast.yaml with the edge cells of the coverage memory probed 1 m inside the wall and the
-# `frontier` features pointing at that probe (issue 9, docs/REPRODUCTION.md "Where the greedy
-# team misses targets"): better with sampled actions than fast.yaml (2645.7 against 2639.3
-# over five seeds), worse greedy (2588.0 against 2637.6), so not the headline.
+# ablations/fast_centre_probe.yaml (fast.yaml until 2026-12-16) with the edge cells of the
+# coverage memory probed 1 m inside the wall and the `frontier` features pointing at that
+# probe (issue 9, docs/REPRODUCTION.md "Where the greedy team misses targets"): better with
+# sampled actions than that config (2645.7 against 2639.3 over five seeds), worse greedy
+# (2588.0 against 2637.6). With the `stagnation` feature added it is today's fast.yaml.
 name: fast_wall_inset
 seed: 0
 world:

@@ -2,8 +2,10 @@
 # configs/fast.yaml (its 6 M world-step budget for every team size: a larger team takes
 # longer per world-step) and evaluated on 500 paired episodes (paper: 5 drones reach 1827;
 # no gain past 5). Issue 9, goal 2 asks for every team size within 2% of the scripted sweep,
-# mean over 3 seeds. Expected runtime on 2 cores (--workers 2): 15 trials of 5-9 minutes,
-# about 60 minutes; `--only '*seed=0'` runs one seed of each in about 20.
+# mean over 3 seeds. fig7_team_size_centre_probe.yaml is the same with the fast config of
+# 2026-12-15, as docs/REPRODUCTION.md's 3-seed tables were measured.
+# Expected runtime on 2 cores (--workers 2): 15 trials of 5-9 minutes, about 60 minutes;
+# `--only '*seed=0'` runs one seed of each in about 20.
 #   dronesearch sweep configs/sweeps/fig7_team_size.yaml --workers 2
 name: fig7_team_size
 description: "Fig. 7: team size 2..6 drones, 3 targets, 500 evaluation episodes"

@@ -1,8 +1,10 @@
 # Fig. 8 of the paper: 3 drones, 2 to 6 targets, each team trained with configs/fast.yaml
 # (6 M world-steps) and evaluated on 500 paired episodes (paper: the return grows nearly
 # linearly with the number of targets). Issue 9, goal 2 asks for every target count within
-# 2% of the scripted sweep, mean over 3 seeds. Expected runtime on 2 cores (--workers 2):
-# 15 trials of about 5 minutes, about 40 minutes; `--only '*seed=0'` runs one seed of each.
+# 2% of the scripted sweep, mean over 3 seeds. fig8_targets_centre_probe.yaml is the same
+# with the fast config of 2026-12-15, as docs/REPRODUCTION.md's 3-seed tables were measured.
+# Expected runtime on 2 cores (--workers 2): 15 trials of about 5 minutes, about 40 minutes;
+# `--only '*seed=0'` runs one seed of each.
 #   dronesearch sweep configs/sweeps/fig8_targets.yaml --workers 2
 name: fig8_targets
 description: "Fig. 8: 3 drones, 2..6 targets, 500 evaluation episodes"

@@ -18,7 +18,7 @@
 name: issue9_bearing
 description: "the frontier's bearing in the camera frame, fast.yaml and its wall-inset variant"
 grid:
-  base: [../fast.yaml, ../ablations/fast_wall_inset.yaml]
+  base: [../ablations/fast_centre_probe.yaml, ../ablations/fast_wall_inset.yaml]
 overrides:
   world.observation.features: [paper, time, frontier, frontier_bearing]
 seeds: [0, 1, 2, 3, 4]

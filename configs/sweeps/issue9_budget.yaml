@@ -7,7 +7,7 @@
 #   dronesearch sweep configs/sweeps/issue9_budget.yaml --workers 2
 name: issue9_budget
 description: "fast.yaml at 12 M world-steps"
-base: ../fast.yaml
+base: ../ablations/fast_centre_probe.yaml
 grid:
   train.total_steps: [12000000]
 seeds: [1, 2]

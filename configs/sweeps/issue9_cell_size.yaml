@@ -9,7 +9,7 @@
 #   dronesearch sweep configs/sweeps/issue9_cell_size.yaml --workers 2
 name: issue9_cell_size
 description: "fast.yaml with 3.75 m coverage cells (edge-cell centres nearer the walls)"
-base: ../fast.yaml
+base: ../ablations/fast_centre_probe.yaml
 grid:
   world.observation.coverage_cell_m: [3.75]
 seeds: [0, 1, 2, 3, 4]

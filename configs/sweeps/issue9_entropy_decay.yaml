@@ -10,7 +10,7 @@
 #   dronesearch sweep configs/sweeps/issue9_entropy_decay.yaml --workers 2
 name: issue9_entropy_decay
 description: "fast.yaml with the entropy weight decaying linearly to 0, 5 seeds"
-base: ../fast.yaml
+base: ../ablations/fast_centre_probe.yaml
 grid:
   learner.ent_coef_final: [0.0]
 seeds: [3, 2, 0, 1, 4]

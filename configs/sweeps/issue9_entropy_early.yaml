@@ -12,7 +12,7 @@
 name: issue9_entropy_early
 description: "entropy weight reaching 0 at 60% of the budget, fast.yaml and its wall-inset variant"
 grid:
-  base: [../fast.yaml, ../ablations/fast_wall_inset.yaml]
+  base: [../ablations/fast_centre_probe.yaml, ../ablations/fast_wall_inset.yaml]
   learner.ent_coef_end_fraction: [0.6]
 seeds: [0, 1, 2, 3, 4]
 eval:

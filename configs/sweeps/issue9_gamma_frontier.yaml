@@ -12,7 +12,7 @@
 #   dronesearch sweep configs/sweeps/issue9_gamma_frontier.yaml --workers 2
 name: issue9_gamma_frontier
 description: "fast.yaml with a longer or shorter horizon (gamma 0.995, 0.98)"
-base: ../fast.yaml
+base: ../ablations/fast_centre_probe.yaml
 grid:
   learner.gamma: [0.995, 0.98]
 seeds: [0, 1, 2, 3, 4]

@@ -11,7 +11,7 @@
 name: issue9_low_entropy
 description: "entropy weight 0.005 decaying to 0, fast.yaml and its wall-inset variant"
 grid:
-  base: [../fast.yaml, ../ablations/fast_wall_inset.yaml]
+  base: [../ablations/fast_centre_probe.yaml, ../ablations/fast_wall_inset.yaml]
   learner.ent_coef: [0.005]
 seeds: [0, 1, 2, 3, 4]
 eval:

@@ -6,7 +6,7 @@
 #   dronesearch sweep configs/sweeps/issue9_lr_floor.yaml --workers 2
 name: issue9_lr_floor
 description: "fast.yaml with the learning rate decaying to 20% of its initial value"
-base: ../fast.yaml
+base: ../ablations/fast_centre_probe.yaml
 grid:
   learner.learning_rate_final_fraction: [0.2]
 seeds: [0, 1, 2, 3, 4]

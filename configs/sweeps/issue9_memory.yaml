@@ -10,7 +10,7 @@
 #   dronesearch sweep configs/sweeps/issue9_memory.yaml --workers 2
 name: issue9_memory
 description: "fast.yaml with the frontier memory features, with and without the time left"
-base: ../fast.yaml
+base: ../ablations/fast_centre_probe.yaml
 grid:
   world.observation.features: [[paper, time, frontier], [paper, frontier]]
 seeds: [0, 1]

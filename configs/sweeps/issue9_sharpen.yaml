@@ -12,7 +12,7 @@
 #   dronesearch sweep configs/sweeps/issue9_sharpen.yaml --workers 2
 name: issue9_sharpen
 description: "fast.yaml with the entropy weight decaying to a penalty (-0.004)"
-base: ../fast.yaml
+base: ../ablations/fast_centre_probe.yaml
 grid:
   learner.ent_coef_final: [-0.004]
 seeds: [0, 1, 2, 3, 4]

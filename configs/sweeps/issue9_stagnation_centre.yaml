@@ -6,7 +6,7 @@
 #   dronesearch sweep configs/sweeps/issue9_stagnation_centre.yaml --workers 2
 name: issue9_stagnation_centre
 description: "fast.yaml with the stagnation feature (centre probes)"
-base: ../fast.yaml
+base: ../ablations/fast_centre_probe.yaml
 grid:
   world.observation.features: [[paper, time, frontier, stagnation]]
 seeds: [0, 1, 2, 3, 4]

@@ -13,7 +13,7 @@
 #   dronesearch sweep configs/sweeps/issue9_wall_inset.yaml --workers 2
 name: issue9_wall_inset
 description: "fast.yaml with edge cells probed 1-1.5 m inside the wall, frontier at the probe"
-base: ../fast.yaml
+base: ../ablations/fast_centre_probe.yaml
 grid:
   world.observation.coverage_probe: [wall]
   world.observation.frontier_target: [probe]

@@ -12,7 +12,7 @@
 #   dronesearch sweep configs/sweeps/issue9_wall_inset_lr_floor.yaml --workers 2
 name: issue9_wall_inset_lr_floor
 description: "fast.yaml, edge cells probed 1 m inside the wall, learning rate decaying to 20%"
-base: ../fast.yaml
+base: ../ablations/fast_centre_probe.yaml
 overrides:
   world.observation.coverage_probe: wall
   world.observation.frontier_target: probe

@@ -7,7 +7,7 @@
 #   dronesearch sweep configs/sweeps/issue9_wall_inset_sharpen.yaml --workers 2
 name: issue9_wall_inset_sharpen
 description: "fast.yaml, edge cells probed 1 m inside the wall, entropy decaying to -0.004"
-base: ../fast.yaml
+base: ../ablations/fast_centre_probe.yaml
 overrides:
   world.observation.coverage_probe: wall
   world.observation.frontier_target: probe

@@ -12,7 +12,7 @@
 #   dronesearch sweep configs/sweeps/issue9_wall_probe.yaml --workers 2
 name: issue9_wall_probe
 description: "fast.yaml with edge cells probed at the wall (coverage_probe: wall), 5 seeds"
-base: ../fast.yaml
+base: ../ablations/fast_centre_probe.yaml
 grid:
   world.observation.coverage_probe: [wall]
 seeds: [0, 1, 2, 3, 4]
