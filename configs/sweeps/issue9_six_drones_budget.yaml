@@ -1,6 +1,7 @@
 # Issue 9, goal 2: with fast.yaml's 6 M world-steps the 6-drone team ends at 96.6% of the
 # scripted sweep over 3 seeds (2565.5 +- 41.6,
-# configs/sweeps/fig7_team_size_centre_probe.yaml), the only team size short of 98%. Each drone's model sees as many samples per world-step at
+# configs/sweeps/fig7_team_size_centre_probe.yaml), the only team size short of 98%. Each
+# drone's model sees as many samples per world-step at
 # every team size, but a larger team has more to coordinate. Hypothesis: the 6-drone team is
 # short of budget, not of representation: 1.5x the world-steps (9 M) closes the gap.
 # Result (docs/REPRODUCTION.md, Fig. 7): 2619.3, 2175.6 (a drone lost out of the area in 87%
