@@ -22,13 +22,15 @@
 #   close enough to see a target there (probed at its centre, the strips along the walls stay
 #   open and the drones do not go back for the targets in them:
 #   configs/ablations/fast_centre_probe.yaml, 2637.6 greedy over five seeds);
-# - the `stagnation` feature: the steps since the drone's own memory last gained a cell, / 100,
+# - the `stagnation` feature: the steps since the drone's own memory last gained a cell, / 200,
 #   capped at 1. A greedy drone whose observation repeats goes round the same loop for ever;
 #   this value grows while it does, so what it sees changes (with the inset memory alone:
-#   2588.0, configs/ablations/fast_wall_inset.yaml). Own memory only: still DA2C;
+#   2588.0, configs/ablations/fast_wall_inset.yaml; saturating at 100 steps: 2649.4, at 50:
+#   2616.5 on seed 0). Own memory only: still DA2C;
 # - a budget of 6 M world-steps (256-262 s of training for the centre-probe config on the
 #   machine of docs/REPRODUCTION.md's tables; this config costs the same per world-step).
-# Greedy 2649.4 +- 4.1 over seeds 0-4 (configs/sweeps/issue9_stagnation.yaml).
+# Greedy 2653.6 +- 8.0 over seeds 0-4, every seed 2641.6-2661.2, no crash
+# (configs/sweeps/issue9_stagnation_steps.yaml --only 'stagnation_steps=200__*').
 name: fast
 seed: 0
 world:
@@ -43,6 +45,7 @@ world:
     coverage_probe: wall
     coverage_wall_inset_m: 1.0
     frontier_target: probe
+    stagnation_steps: 200
 learner:
   algo: A2C
   sharing: independent

@@ -3,9 +3,9 @@
 # baselines (Fig. 6: learned vs random vs collision-free; we add our sweep reference).
 # Paper: training return near 2648 after ~400 episodes; evaluation 1388.36 (learned),
 # -1314.72 (random), -247.56 (collision-free).
-# Today's fast.yaml: the same config and seeds as seeds 0-4 of
-# configs/sweeps/issue9_stagnation.yaml, whose trials docs/REPRODUCTION.md reports (this file
-# adds the baselines to the evaluation).
+# Today's fast.yaml: the same config and seeds as the stagnation_steps=200 trials of
+# configs/sweeps/issue9_stagnation_steps.yaml, whose trials docs/REPRODUCTION.md reports (this
+# file adds the baselines to the evaluation).
 # Before 2026-12-16 fast.yaml was ablations/fast_centre_probe.yaml (issue9_entropy_decay.yaml).
 # Expected runtime on 2 cores (--workers 2): 5 trials of about 5 minutes (+ ~1 min
 # evaluation) in 3 rounds, about 17 minutes.
