@@ -2,7 +2,8 @@
 # coverage memory probed 1 m inside the wall and the `frontier` features pointing at that
 # probe (issue 9, docs/REPRODUCTION.md "Where the greedy team misses targets"): better with
 # sampled actions than that config (2645.7 against 2639.3 over five seeds), worse greedy
-# (2588.0 against 2637.6). With the `stagnation` feature added it is today's fast.yaml.
+# (2588.0 against 2637.6). With the `stagnation` feature added (and `stagnation_steps: 200`)
+# it is today's fast.yaml.
 name: fast_wall_inset
 seed: 0
 world:

@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_centre_probe.yaml (until 2026-12-16): "today's" below
+# means that config.
 # Issue 9, goal 1, the ablation: study settings + the frontier features
 # (ablations/fast_constant_entropy.yaml; today's fast.yaml adds an entropy decay, its five
 # seeds are configs/sweeps/issue9_entropy_decay.yaml), the same without the frontier features

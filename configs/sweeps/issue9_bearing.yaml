@@ -1,3 +1,5 @@
+# The centre-probe arm was `base=fast__*` in docs/issue9_tail/issue9_bearing.csv, when it was
+# fast.yaml; it is the same config under its new name, `base=fast_centre_probe__*`.
 # Issue 9: why greedy teams miss targets that sampled ones find. In seed 2 of the inset-wall-
 # probe variant (configs/ablations/fast_wall_inset.yaml), drone 1 ends every greedy episode
 # that misses a target (7 of the first 100) in the same circuit of moves and camera turns, its

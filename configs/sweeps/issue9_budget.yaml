@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_centre_probe.yaml (until 2026-12-16): "today's" below
+# means that config.
 # Issue 9: the control for configs/sweeps/issue9_wall_inset_budget.yaml: today's fast.yaml
 # (centre probes) at twice the budget (12 M world-steps, about 9 minutes, beyond the
 # 5-minute goal), on the same seeds.

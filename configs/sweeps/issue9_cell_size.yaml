@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_centre_probe.yaml (until 2026-12-16): "today's" below
+# means that config.
 # Issue 9: most targets today's greedy teams miss lie within 2 m of a wall, in an edge cell
 # whose centre (2.5 m from the wall with 5 m cells) a camera has swept although the strip
 # along the wall was not seen (docs/REPRODUCTION.md, "Where the greedy team misses

@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_centre_probe.yaml (until 2026-12-16): "today's" below
+# means that config.
 # Issue 9: fast.yaml's greedy team falls behind its own sampled team on some seeds (seed 3:
 # greedy 2363.8, sampled 2619.2 after 6 M world-steps, docs/REPRODUCTION.md). Hypothesis: the
 # policy is still stochastic where the greedy team goes, and its most probable action there

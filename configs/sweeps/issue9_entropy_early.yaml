@@ -1,3 +1,5 @@
+# The centre-probe arm was `base=fast__*` in docs/issue9_tail/issue9_entropy_early.csv, when it was
+# fast.yaml; it is the same config under its new name, `base=fast_centre_probe__*`.
 # Issue 9: greedy play falls behind sampled play where training never plays greedily. With
 # the entropy weight reaching 0 only at the end of the run, when the learning rate reaches 0
 # too, the policies end with 0.7-0.9 nats of entropy (of ln 6 = 1.79); an entropy penalty

@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_centre_probe.yaml (until 2026-12-16): "today's" below
+# means that config.
 # Issue 9: today's greedy teams are faster than the scripted sweep in the median episode but
 # lose to it on a tail of late finds (docs/REPRODUCTION.md, "Where the greedy team misses
 # targets, or finds them late"). Hypothesis: with gamma 0.99 a target found 300 steps on is

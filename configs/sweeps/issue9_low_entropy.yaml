@@ -1,3 +1,5 @@
+# The centre-probe arm was `base=fast__*` in docs/issue9_tail/issue9_low_entropy.csv, when it was
+# fast.yaml; it is the same config under its new name, `base=fast_centre_probe__*`.
 # Issue 9: the greedy teams loop where the sampled ones do not, and the policies end training
 # with 0.5-0.9 nats of entropy whatever the schedule's end (issue9_entropy_early.yaml).
 # Hypothesis: that entropy is what the bonus asked for all along (0.0128 at the start, from a

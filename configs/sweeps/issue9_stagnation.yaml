@@ -5,7 +5,7 @@
 # (steps since the drone's own memory last gained a cell, / 100, capped at 1) changes what a
 # looping drone sees, so greedy play can learn to leave; own memory only, so still DA2C.
 # The inset variant plus the feature, first on the inset's worst greedy seeds at 6 M (1 and
-# 2: 2566.3 / 2569.6), then on all five (= configs/fast.yaml since 2026-12-16).
+# 2: 2566.3 / 2569.6), then on all five (= configs/fast.yaml with `stagnation_steps: 100`).
 # Result (docs/REPRODUCTION.md "A way out of the loop"): greedy 2651.9, 2646.3, 2655.0,
 # 2648.8, 2644.9 (seeds 0-4): 2649.4 +- 4.1, 98.6-99.6% of episodes finding every target,
 # at most 0.004 crashes per episode; the inset variant alone: 2588.0.

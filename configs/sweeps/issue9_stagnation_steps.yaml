@@ -10,7 +10,8 @@
 # drone sees it is stuck"): 200 scores 2656.2, 2649.6, 2661.2, 2641.6, 2659.1 = 2653.6 +-
 # 8.0, better than 100 on 4 seeds of 5, 98.4-100% finding every target, no crash: today's
 # configs/fast.yaml (the grid value overrides fast.yaml's own 200).
-# Expected runtime on 2 cores (--workers 2): 6 trials of about 4-5 minutes, two side by side,
+# Expected runtime on 2 cores (--workers 2): 6 trials (the two commands; the whole grid is 10)
+# of about 4-5 minutes, two side by side,
 # on the machine of docs/REPRODUCTION.md's tables (24 k world-steps/s for fast.yaml).
 #   dronesearch sweep configs/sweeps/issue9_stagnation_steps.yaml --workers 2 --only '*seed=0'
 #   dronesearch sweep configs/sweeps/issue9_stagnation_steps.yaml --workers 2 --only 'stagnation_steps=200__*'

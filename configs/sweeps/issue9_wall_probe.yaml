@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_centre_probe.yaml (until 2026-12-16): "today's" below
+# means that config.
 # Issue 9: where do today's greedy teams miss targets? `python docs/issue9_misses/misses.py RUN`
 # on seed 0 of configs/sweeps/issue9_entropy_decay.yaml: 10 of its 12 missed targets (500
 # episodes) lie within 1.6 m of a wall, in an edge cell whose centre one drone's camera had
