@@ -2,7 +2,7 @@
 
 They train ``configs/fast.yaml`` for its whole budget (6 M world-steps) and check the greedy
 learned team against the baselines on fixed paired evaluation episodes. About 5 minutes on
-2 cores.
+the README's 2-core machine, about 15 on a 3x slower one.
 """
 
 from __future__ import annotations
