@@ -1,6 +1,7 @@
 """The experiment config: one YAML file with a section per layer, typed and strict.
 
 ```yaml
+base: ../fast.yaml  # optional: another experiment config this one changes (relative to this file)
 name: paper
 seed: 0
 world:    {...}   # envs.config.WorldConfig
@@ -10,9 +11,12 @@ train:    {...}   # train.config.TrainConfig
 eval:     {...}   # eval.config.EvalConfig
 ```
 
-``load_config`` reads the file, applies ``--set key.path=value`` overrides and validates the
-whole. Any problem raises ``ConfigError`` naming the key path, the bad value and what is
-allowed (and the nearest valid key for a misspelt one).
+A config with ``base:`` holds only what it changes: its sections are merged key by key over
+the base file's (itself perhaps based on another), and a list or a value replaces the base's
+whole. ``load_config`` reads the file, follows its ``base`` chain, applies ``--set
+key.path=value`` overrides and validates the whole. Any problem raises ``ConfigError``
+naming the key path, the bad value and what is allowed (and the nearest valid key for a
+misspelt one).
 """
 
 from __future__ import annotations
@@ -121,7 +125,7 @@ def load_config(
     """Read a YAML experiment config, apply ``key.path=value`` overrides and validate it."""
     data: dict[str, Any] = {}
     if path is not None:
-        data = read_yaml(path)
+        data = read_config_data(path)
     for item in overrides or []:
         apply_override(data, item)
     return validate_config(data, source=str(path) if path else "config")
@@ -147,6 +151,51 @@ def read_yaml(path: str | Path) -> dict[str, Any]:
             f"{p}: the top level must be a mapping of sections, got {type(data).__name__}"
         )
     return data
+
+
+BASE_KEY = "base"
+"""The top-level key naming the config file another one is written against."""
+
+
+def read_config_data(path: str | Path) -> dict[str, Any]:
+    """An experiment config file as plain data, with its ``base`` chain merged in.
+
+    ``base`` is a path relative to the file's own folder (or absolute). The file's mappings
+    are merged key by key over the base's; any other value (a list included) replaces the
+    base's. A chain that returns to a file it has passed is refused, as is a missing base.
+    """
+    return _read_with_bases(Path(path), ())
+
+
+def _read_with_bases(path: Path, chain: tuple[Path, ...]) -> dict[str, Any]:
+    data = read_yaml(path)
+    chain = (*chain, path.resolve())
+    if BASE_KEY not in data:
+        return data
+    base = data.pop(BASE_KEY)
+    if not isinstance(base, str) or not base.strip():
+        raise ConfigError(
+            f"{path}: base: {base!r} is not allowed: the path of another experiment config "
+            "file (relative to this file) is expected"
+        )
+    base_path = Path(base) if Path(base).is_absolute() else path.parent / base
+    if not base_path.is_file():
+        raise ConfigError(f"{path}: base: {base!r} not found (looked for {base_path})")
+    if base_path.resolve() in chain:
+        loop = " -> ".join(str(p) for p in (*chain, base_path.resolve()))
+        raise ConfigError(f"{path}: base: {base!r} makes a loop of base files: {loop}")
+    return merge_over(_read_with_bases(base_path, chain), data)
+
+
+def merge_over(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
+    """``base`` with ``changes`` merged in: mappings key by key, anything else replaced."""
+    out = dict(base)
+    for key, value in changes.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge_over(out[key], value)
+        else:
+            out[key] = value
+    return out
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):

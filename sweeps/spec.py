@@ -40,7 +40,12 @@ from pydantic import (
     model_validator,
 )
 
-from dronesearch.experiment.config import ExperimentConfig, read_yaml, validate_config
+from dronesearch.experiment.config import (
+    ExperimentConfig,
+    read_config_data,
+    read_yaml,
+    validate_config,
+)
 from dronesearch.experiment.errors import ConfigError
 from dronesearch.experiment.sections import PolicyName
 
@@ -180,7 +185,7 @@ def expand(spec: SweepSpec, path: Path) -> list[Trial]:
     """All trials of ``spec`` (grid product x seeds, seeds innermost), each config validated."""
     bases: dict[str, dict[str, Any]] = {}
     for base in spec.grid.get(BASE_KEY, [spec.base]):
-        bases[str(base)] = read_yaml(resolve_base(base, path)) if base is not None else {}
+        bases[str(base)] = read_config_data(resolve_base(base, path)) if base is not None else {}
     keys = list(spec.grid)
     labels = _labels(keys)
     trials: list[Trial] = []

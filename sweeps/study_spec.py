@@ -34,7 +34,12 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from dronesearch.experiment.config import ExperimentConfig, read_yaml, validate_config
+from dronesearch.experiment.config import (
+    ExperimentConfig,
+    read_config_data,
+    read_yaml,
+    validate_config,
+)
 from dronesearch.experiment.errors import ConfigError
 from dronesearch.sweeps.spec import _KEY, Seeds, _describe, _set_path, resolve_base
 
@@ -215,7 +220,7 @@ def load_study(path: str | Path) -> Study:
     except ValidationError as exc:
         lines = [_explain(err) for err in exc.errors()]
         raise ConfigError(f"{path}: invalid study file\n  " + "\n  ".join(lines)) from None
-    data = read_yaml(resolve_base(spec.base, path)) if spec.base is not None else {}
+    data = read_config_data(resolve_base(spec.base, path)) if spec.base is not None else {}
     for key, value in spec.overrides.items():
         _set_path(data, key, value, f"{path}: overrides")
     study = Study(spec=spec, path=path, text=path.read_text(), base_data=data)

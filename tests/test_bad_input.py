@@ -42,6 +42,8 @@ CASES: list[tuple[str, list[str], str]] = [
     ("duplicate-key", ["train", "{dup}"], "duplicate key 'n_drones'"),
     ("non-utf8", ["train", "{latin1}"], "cannot read the config"),
     ("missing-config", ["train", "{out}/nope.yaml"], "config file not found"),
+    ("missing-base", ["train", "{nobase}"], "base: 'nope.yaml' not found"),
+    ("base-loop", ["eval", "--config", "{loop}"], "makes a loop of base files"),
     # --- command-line numbers
     (
         "render-scale",
@@ -301,13 +303,19 @@ def test_bad_input_is_refused_cleanly(argv, needle, tmp_path, capsys, monkeypatc
     ro.chmod(0o555)  # root ignores modes: the tests run as root here, so mount-like checks
     dup = tmp_path / "dup.yaml"
     dup.write_text("world:\n  n_drones: 3\n  n_drones: 4\n")
+    nobase = tmp_path / "nobase.yaml"
+    nobase.write_text("base: nope.yaml\nname: x\n")
+    loop = tmp_path / "loop.yaml"
+    loop.write_text("base: loop.yaml\n")
     latin1 = tmp_path / "latin1.yaml"
     latin1.write_bytes("name: caf\xe9\n".encode("latin-1"))
     monkeypatch.chdir(tmp_path)  # anything written by mistake lands here, and is checked
     before = _files(tmp_path)
     if "{ro}" in " ".join(argv) and os.access(ro, os.W_OK):
         pytest.skip("the file mode does not stop this user (root) from writing")
-    args = [a.format(out=out, dup=dup, latin1=latin1, ro=ro) for a in argv]
+    args = [
+        a.format(out=out, dup=dup, latin1=latin1, ro=ro, nobase=nobase, loop=loop) for a in argv
+    ]
     try:
         status = main(args)
     except SystemExit as exc:  # argparse's usage errors exit 2 from inside the command

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from dronesearch.envs.config import WorldConfig
-from dronesearch.experiment.config import load_config
+from dronesearch.experiment.config import diff_key_paths, load_config
 from dronesearch.experiment.errors import ConfigError, UserError
 
 
@@ -174,3 +176,56 @@ def test_the_world_options_beyond_the_paper_load_from_yaml(tmp_path):
     assert w.dynamic and w.targets_motion.enabled and w.wind.enabled and w.failures.enabled
     assert w.wind.velocity_mps == (0.3, 0.0) and w.failures.scheduled[0].step == 50
     assert not WorldConfig().dynamic
+
+
+def test_a_based_config_holds_only_its_changes(tmp_path):
+    (tmp_path / "root.yaml").write_text(
+        "name: root\nworld:\n  n_drones: 4\n  camera: {range_m: 8.0, fov_deg: 80}\n"
+        "  observation: {features: [paper, time]}\n"
+    )
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "mid.yaml").write_text(
+        "base: ../root.yaml\nname: mid\nworld:\n  camera: {fov_deg: 90}\n"
+    )
+    (tmp_path / "leaf.yaml").write_text(
+        "base: sub/mid.yaml\nname: leaf\nworld:\n  observation: {features: [paper]}\n"
+    )
+    cfg = load_config(tmp_path / "leaf.yaml", ["world.n_drones=5"])
+    assert cfg.name == "leaf"
+    assert cfg.world.camera.range_m == 8.0  # from root, two files up
+    assert cfg.world.camera.fov_deg == 90.0  # mid changed one key of the section
+    assert cfg.world.observation.features == ["paper"]  # a list replaces the base's whole
+    assert cfg.world.n_drones == 5  # --set applies last
+    assert "base" not in cfg.to_dict()  # the run folder keeps the resolved config
+
+
+def test_the_shipped_ablations_resolve_to_their_base_plus_their_changes():
+    root = Path(__file__).resolve().parents[1] / "configs" / "ablations"
+    probe = load_config(root / "fast_centre_probe.yaml")
+    inset = load_config(root / "fast_wall_inset.yaml")
+    assert diff_key_paths(probe.to_dict(), inset.to_dict()) == [
+        "name",
+        "world.observation.coverage_probe",
+        "world.observation.coverage_wall_inset_m",
+        "world.observation.frontier_target",
+    ]
+
+
+@pytest.mark.parametrize(
+    ("text", "fragments"),
+    [
+        ("base: 3\n", ["base: 3 is not allowed", "path of another experiment config"]),
+        ("base: missing.yaml\n", ["base: 'missing.yaml' not found", "missing.yaml"]),
+        ("base: c.yaml\n", ["makes a loop of base files", "c.yaml -> "]),
+        ("base: b.yaml\n", ["makes a loop of base files"]),
+        ("base: d.yaml\nworld: {n_drone: 3}\n", ["world.n_drone", "did you mean 'n_drones'"]),
+    ],
+)
+def test_a_bad_base_names_the_file_and_the_problem(tmp_path, text, fragments):
+    (tmp_path / "b.yaml").write_text("base: c.yaml\n")
+    (tmp_path / "d.yaml").write_text("name: d\n")
+    (tmp_path / "c.yaml").write_text(text)
+    with pytest.raises(ConfigError) as err:
+        load_config(tmp_path / "c.yaml")
+    for fragment in fragments:
+        assert fragment in str(err.value), (fragment, str(err.value))

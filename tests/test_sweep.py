@@ -136,6 +136,14 @@ def test_grid_over_base_files(tmp_path):
     assert [t.config.world.n_targets for t in trials] == [2, 4]
 
 
+def test_a_base_config_may_itself_be_based_on_another(tmp_path):
+    (tmp_path / "four.yaml").write_text(f"base: {SMOKE}\nworld:\n  n_targets: 4\n")
+    path = write_sweep(tmp_path, "name: chain\nbase: four.yaml\ngrid:\n  world.n_drones: [1]\n")
+    config = load_sweep(path).trials[0].config
+    assert config.world.n_targets == 4  # from four.yaml
+    assert config.world.area_width_m == 20.0  # from smoke.yaml, four.yaml's base
+
+
 @pytest.mark.parametrize(
     ("body", "expected"),
     [
