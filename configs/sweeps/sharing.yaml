@@ -1,14 +1,15 @@
 # Independent learners (the paper's DA2C: one model per drone) against parameter sharing
-# (one model for all drones). 3 drones, 3 targets, fast settings, 500 evaluation episodes.
-# The independent arm is the fast config of 2026-12-15 (ablations/fast_centre_probe.yaml; the
-# same trials as seeds 0-2 of configs/sweeps/issue9_entropy_decay.yaml); a rerun on today's
-# fast.yaml is pending; `--only '*shared*'` runs the shared arm alone.
-# Result (docs/REPRODUCTION.md): independent 2638.9 +- 2.1 greedy, shared 2548.1 +- 80.0.
-# Expected runtime on 2 cores (--workers 2): 6 trials of about 5 minutes, about 15 minutes.
+# (one model for all drones), both with today's configs/fast.yaml: 3 drones, 3 targets, 6 M
+# world-steps, 500 evaluation episodes. The independent arm trains the same runs as seeds 0-2
+# of configs/sweeps/issue9_stagnation_steps.yaml --only 'stagnation_steps=200__*';
+# `--only 'sharing=shared*'` runs the shared arm alone. sharing_centre_probe.yaml is the same
+# comparison with the fast config of 2026-12-15.
+# Expected runtime on 2 cores (--workers 2): 6 trials of about 5 minutes on the machine of
+# docs/REPRODUCTION.md's tables (about 15 minutes on a 3x slower one), 15-45 minutes in all.
 #   dronesearch sweep configs/sweeps/sharing.yaml --workers 2
 name: sharing
 description: "Independent models per drone (DA2C) vs one shared model"
-base: ../ablations/fast_centre_probe.yaml
+base: ../fast.yaml
 grid:
   learner.sharing: [independent, shared]
 overrides:
