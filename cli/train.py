@@ -1,6 +1,7 @@
 """``dronesearch train``: train a team from a YAML config, or resume a run.
 
     dronesearch train CONFIG [--seed N] [--out DIR] [--set key.path=value ...] [--no-progress]
+    dronesearch train CONFIG [--seed N] [--set key.path=value ...] --print-config
     dronesearch train --resume RUN_DIR [--no-progress]
 
 Thin: parsing only; the work is ``train.run.train_run`` / ``resume_run``. Exit status 0 on
@@ -13,6 +14,8 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+
+import yaml
 
 from dronesearch.cli.args import seed_int
 from dronesearch.experiment import rundir
@@ -37,6 +40,12 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, help="parent folder of the run folder (default: runs/)")
     add_set_argument(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--print-config",
+        action="store_true",
+        help="print the resolved config (its base: chain, the defaults and --set applied) as "
+        "YAML, and exit without training",
+    )
     return p
 
 
@@ -53,7 +62,7 @@ def main(argv: list[str], prog: str = "dronesearch train") -> int:
                 name
                 for name, value in (
                     ("CONFIG", args.config), ("--seed", args.seed), ("--out", args.out),
-                    ("--set", args.overrides),
+                    ("--set", args.overrides), ("--print-config", args.print_config),
                 )
                 if value
             ]  # fmt: skip
@@ -70,6 +79,10 @@ def main(argv: list[str], prog: str = "dronesearch train") -> int:
                 [f"seed={args.seed}"] if args.seed is not None else []
             )
             cfg = load_config(args.config, overrides)
+            if args.print_config:
+                print(f"# {args.config}, resolved" + "".join(f" --set {o}" for o in overrides))
+                print(yaml.safe_dump(cfg.to_dict(), sort_keys=False), end="")
+                return 0
             run_dir = train_run(
                 cfg, args.out or Path("runs"), progress=not args.no_progress, command=command
             )

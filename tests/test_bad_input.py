@@ -44,6 +44,7 @@ CASES: list[tuple[str, list[str], str]] = [
     ("missing-config", ["train", "{out}/nope.yaml"], "config file not found"),
     ("missing-base", ["train", "{nobase}"], "base: 'nope.yaml' not found"),
     ("base-loop", ["eval", "--config", "{loop}"], "makes a loop of base files"),
+    ("resume-print", ["train", "--resume", "{out}", "--print-config"], "takes no --print-config"),
     # --- command-line numbers
     (
         "render-scale",

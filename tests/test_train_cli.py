@@ -143,6 +143,21 @@ def test_bad_input_exits_2_without_traceback(
     assert not (tmp_path / "runs").exists()
 
 
+def test_print_config_shows_the_resolved_config_and_trains_nothing(tmp_path: Path) -> None:
+    inset = ROOT / "configs" / "ablations" / "fast_wall_inset.yaml"  # a base: chain
+    proc = dronesearch(
+        "train", str(inset), "--seed", "4", "--set", "world.n_drones=5", "--print-config",
+        "--out", str(tmp_path / "runs"),
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith(f"# {inset}, resolved --set world.n_drones=5 --set seed=4\n")
+    printed = tmp_path / "printed.yaml"
+    printed.write_text(proc.stdout)
+    expected = load_config(inset, ["world.n_drones=5", "seed=4"])
+    assert load_config(printed) == expected  # the printout trains the same run
+    assert not (tmp_path / "runs").exists()
+
+
 def test_python_m_dronesearch_train_works(tmp_path: Path) -> None:
     proc = subprocess.run(
         [sys.executable, "-m", "dronesearch", "train", "--help"],
