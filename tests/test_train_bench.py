@@ -16,6 +16,16 @@ ROOT = Path(__file__).resolve().parent.parent
 QUICK = BenchOptions(seconds=0.02, repeat=1, worlds=(1, 2))
 
 
+def ratio_of_rounded(a: float, b: float, digits: int = 3) -> tuple[float, float]:
+    """a / b from rates rounded to whole numbers, and the most that rounding can move it.
+
+    The rows round rates to integers but compute ratios from the exact rates; on a loaded
+    machine a B = 1 rate is a few dozen world-steps/s, where that is more than 1%.
+    """
+    ratio = a / b
+    return ratio, ratio * (0.5 / a + 0.5 / b) * 1.01 + 0.5 * 10**-digits
+
+
 def test_rows_are_consistent() -> None:
     rows = bench.run(QUICK)
     assert [(r["learner"], r["drones"], r["worlds"]) for r in rows] == [
@@ -23,19 +33,19 @@ def test_rows_are_consistent() -> None:
     ]
     by = {(r["learner"], r["drones"], r["worlds"]): r for r in rows}
     for (lrn, n, b), r in by.items():
-        assert r["world_steps_per_s"] > 0
-        assert r["agent_transitions_per_s"] == pytest.approx(n * r["world_steps_per_s"], abs=n)
+        rate = r["world_steps_per_s"]
+        assert rate > 0
+        assert r["agent_transitions_per_s"] == pytest.approx(n * rate, abs=n)
         if lrn == "sb3_reference":
             assert "vs_reference" not in r
             continue
-        ref = by["sb3_reference", n, b]
-        assert r["vs_reference"] == pytest.approx(
-            r["world_steps_per_s"] / ref["world_steps_per_s"], rel=0.01
-        )
-        assert r["paper_budget_s"] == pytest.approx(500 * 900 / r["world_steps_per_s"], rel=0.01)
+        ratio, tol = ratio_of_rounded(rate, by["sb3_reference", n, b]["world_steps_per_s"])
+        assert r["vs_reference"] == pytest.approx(ratio, abs=tol)
+        budget, tol = ratio_of_rounded(500 * 900, rate, digits=1)
+        assert r["paper_budget_s"] == pytest.approx(budget, abs=tol)
         if n == 5:
-            three = by[lrn, 3, b]["world_steps_per_s"]
-            assert r["slowdown_vs_3"] == pytest.approx(three / r["world_steps_per_s"], rel=0.01)
+            ratio, tol = ratio_of_rounded(by[lrn, 3, b]["world_steps_per_s"], rate)
+            assert r["slowdown_vs_3"] == pytest.approx(ratio, abs=tol)
         else:
             assert "slowdown_vs_3" not in r
 
