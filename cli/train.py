@@ -80,7 +80,9 @@ def main(argv: list[str], prog: str = "dronesearch train") -> int:
             )
             cfg = load_config(args.config, overrides)
             if args.print_config:
-                print(f"# {args.config}, resolved" + "".join(f" --set {o}" for o in overrides))
+                shown = "".join(f" --set {o}" for o in args.overrides)
+                shown += f" --seed {args.seed}" if args.seed is not None else ""
+                print(f"# {args.config}, resolved{shown}")
                 print(yaml.safe_dump(cfg.to_dict(), sort_keys=False), end="")
                 return 0
             run_dir = train_run(

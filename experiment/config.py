@@ -22,6 +22,7 @@ misspelt one).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import difflib
 import math
 import os
@@ -128,7 +129,13 @@ def load_config(
         data = read_config_data(path)
     for item in overrides or []:
         apply_override(data, item)
-    return validate_config(data, source=str(path) if path else "config")
+    try:
+        return validate_config(data, source=str(path) if path else "config")
+    except ConfigError as exc:  # name the base files too: a bad key may be in one of them
+        source = config_source(path) if path is not None else ""
+        if source and source != str(path):
+            raise ConfigError(source + str(exc).removeprefix(str(path))) from None
+        raise
 
 
 def read_yaml(path: str | Path) -> dict[str, Any]:
@@ -160,42 +167,79 @@ BASE_KEY = "base"
 def read_config_data(path: str | Path) -> dict[str, Any]:
     """An experiment config file as plain data, with its ``base`` chain merged in.
 
-    ``base`` is a path relative to the file's own folder (or absolute). The file's mappings
-    are merged key by key over the base's; any other value (a list included) replaces the
-    base's. A chain that returns to a file it has passed is refused, as is a missing base.
+    ``base`` is a path relative to the file's own folder (or absolute); ``null`` means none.
+    The file's sections are merged key by key over the base's; any other value (a list, or
+    a mapping that is data, such as ``train.teammates``) replaces the base's. A chain that
+    returns to a file it has passed is refused, as is a missing base.
     """
-    return _read_with_bases(Path(path), ())
+    return _read_with_bases(Path(path), [])
 
 
-def _read_with_bases(path: Path, chain: tuple[Path, ...]) -> dict[str, Any]:
+def _read_with_bases(path: Path, chain: list[Path]) -> dict[str, Any]:
+    """``path``'s data over its base's; ``chain`` collects the files read, this one first."""
     data = read_yaml(path)
-    chain = (*chain, path.resolve())
-    if BASE_KEY not in data:
+    chain.append(path)
+    base = data.pop(BASE_KEY, None)
+    if base is None:
         return data
-    base = data.pop(BASE_KEY)
     if not isinstance(base, str) or not base.strip():
         raise ConfigError(
             f"{path}: base: {base!r} is not allowed: the path of another experiment config "
-            "file (relative to this file) is expected"
+            "file (relative to this file), or null for none, is expected"
         )
     base_path = Path(base) if Path(base).is_absolute() else path.parent / base
+    if base_path.is_dir():
+        raise ConfigError(f"{path}: base: {base!r} is a folder, not a config file ({base_path})")
     if not base_path.is_file():
         raise ConfigError(f"{path}: base: {base!r} not found (looked for {base_path})")
-    if base_path.resolve() in chain:
-        loop = " -> ".join(str(p) for p in (*chain, base_path.resolve()))
+    if base_path.resolve() in [p.resolve() for p in chain]:
+        loop = " -> ".join(str(p) for p in (*chain, base_path))
         raise ConfigError(f"{path}: base: {base!r} makes a loop of base files: {loop}")
-    return merge_over(_read_with_bases(base_path, chain), data)
+    try:
+        under = _read_with_bases(base_path, chain)
+    except ConfigError as exc:
+        if str(exc).startswith(f"{base_path}: base: "):  # already says where it came from
+            raise
+        raise ConfigError(f"{path}: base: {base!r}: {exc}") from None
+    return merge_over(under, data)
 
 
-def merge_over(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
-    """``base`` with ``changes`` merged in: mappings key by key, anything else replaced."""
+def merge_over(
+    base: dict[str, Any], changes: dict[str, Any], model: type[BaseModel] | None = None
+) -> dict[str, Any]:
+    """``base`` with ``changes`` merged in: config sections key by key, anything else replaced.
+
+    ``model`` is the section both describe (the whole ``ExperimentConfig`` by default): a key
+    is merged only where that section's field is itself a section, so a mapping that is data
+    (``train.teammates``: drone -> policy) is replaced whole, as ``--set`` replaces it.
+    """
+    model = ExperimentConfig if model is None else model
     out = dict(base)
     for key, value in changes.items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = merge_over(out[key], value)
+        sub = _section_model(model, str(key))
+        if sub is not None and isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge_over(out[key], value, sub)
         else:
             out[key] = value
     return out
+
+
+def _section_model(model: type[BaseModel], key: str) -> type[BaseModel] | None:
+    """The section model of field ``key`` of ``model`` (None: not a field, or not a section)."""
+    field = model.model_fields.get(key)
+    if field is None:
+        return None
+    args = typing.get_args(field.annotation) or (field.annotation,)
+    return next((a for a in args if isinstance(a, type) and issubclass(a, BaseModel)), None)
+
+
+def config_source(path: str | Path) -> str:
+    """How errors name a config file: the file, and the bases it was written against."""
+    chain: list[Path] = []
+    with contextlib.suppress(ConfigError):
+        _read_with_bases(Path(path), chain)
+    bases = ", then ".join(str(p) for p in chain[1:])
+    return f"{path} (over {bases})" if bases else str(path)
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):
@@ -223,6 +267,11 @@ def apply_override(data: dict[str, Any], item: str) -> None:
         raise ConfigError(f"override {item!r} must look like key.path=value")
     key, raw = item.split("=", 1)
     parts = key.strip().split(".")
+    if parts == [BASE_KEY]:
+        raise ConfigError(
+            f"override {item!r}: `base` is read from a config file only; write a file with "
+            "`base: ...` and the changes instead"
+        )
     if not all(parts):
         raise ConfigError(f"override {item!r}: empty key in path {key!r}")
     node = data
@@ -286,7 +335,7 @@ def _describe(err: Any, data: dict[str, Any]) -> str:
     loc = [str(p) for p in err["loc"]]
     path = ".".join(loc)
     if err["type"] == "extra_forbidden":
-        allowed = _allowed_keys(loc[:-1])
+        allowed = _allowed_keys(loc[:-1]) + ([BASE_KEY] if len(loc) == 1 else [])
         close = difflib.get_close_matches(loc[-1], allowed, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         return f"{path}: unknown key{hint} (allowed: {', '.join(sorted(allowed))})"

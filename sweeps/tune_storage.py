@@ -16,7 +16,7 @@ import numpy as np
 import optuna
 from optuna.trial import TrialState
 
-from dronesearch.experiment.config import diff_key_paths
+from dronesearch.experiment.config import ExperimentConfig, diff_key_paths
 from dronesearch.experiment.errors import UserError
 from dronesearch.sweeps.study_spec import Study
 from dronesearch.sweeps.tune_report import counts
@@ -81,14 +81,28 @@ def open_study(study: Study, study_dir: Path, sampler_key: int = 0) -> optuna.St
     )  # fmt: skip
 
 
+def _comparable(print_: dict[str, Any]) -> dict[str, Any]:
+    """A fingerprint with its base config resolved through today's types.
+
+    The same config written another way (a key now given at its default, or inherited
+    through a ``base:`` chain) is no change, as for a sweep's trials.
+    """
+    base = print_.get("base") or {}
+    try:
+        resolved = ExperimentConfig.model_validate({**base, "name": "x", "seed": 0}).to_dict()
+    except ValueError:
+        resolved = base
+    return {**print_, "base": resolved}
+
+
 def check_fingerprint(opt: optuna.Study, study: Study, study_dir: Path) -> None:
     """Record the study's fingerprint, or refuse a rerun with a different study file."""
     new = fingerprint(study)
     old = opt.user_attrs.get(FINGERPRINT)
     if old is None:
         opt.set_user_attr(FINGERPRINT, new)
-    elif old != new:
-        diff = ", ".join(diff_key_paths(old, new)[:5])
+    elif _comparable(old) != _comparable(new):
+        diff = ", ".join(diff_key_paths(_comparable(old), _comparable(new))[:5])
         raise UserError(
             f"{study_dir / STUDY_DB} holds study {study.spec.name!r} run with another study file "
             f"(differs in {diff}); use another --out or name, or delete {study_dir}"

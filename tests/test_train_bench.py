@@ -16,14 +16,16 @@ ROOT = Path(__file__).resolve().parent.parent
 QUICK = BenchOptions(seconds=0.02, repeat=1, worlds=(1, 2))
 
 
-def ratio_of_rounded(a: float, b: float, digits: int = 3) -> tuple[float, float]:
-    """a / b from rates rounded to whole numbers, and the most that rounding can move it.
+def ratio_of_rounded(a: float, b: float, digits: int = 3, exact_a: bool = False) -> list[float]:
+    """The interval a / b can take from the exact rates behind a and b (rounded to integers).
 
-    The rows round rates to integers but compute ratios from the exact rates; on a loaded
-    machine a B = 1 rate is a few dozen world-steps/s, where that is more than 1%.
+    The rows round rates to whole numbers but compute ratios from the exact ones, and round
+    the ratio to ``digits``; on a loaded machine a B = 1 rate is a few dozen world-steps/s,
+    where that moves the ratio by more than 1%. ``exact_a``: ``a`` is not a rounded rate.
     """
-    ratio = a / b
-    return ratio, ratio * (0.5 / a + 0.5 / b) * 1.01 + 0.5 * 10**-digits
+    da = 0.0 if exact_a else 0.5
+    slack = 0.5 * 10**-digits + 1e-9
+    return [(a - da) / (b + 0.5) - slack, (a + da) / (b - 0.5) + slack]
 
 
 def test_rows_are_consistent() -> None:
@@ -39,13 +41,13 @@ def test_rows_are_consistent() -> None:
         if lrn == "sb3_reference":
             assert "vs_reference" not in r
             continue
-        ratio, tol = ratio_of_rounded(rate, by["sb3_reference", n, b]["world_steps_per_s"])
-        assert r["vs_reference"] == pytest.approx(ratio, abs=tol)
-        budget, tol = ratio_of_rounded(500 * 900, rate, digits=1)
-        assert r["paper_budget_s"] == pytest.approx(budget, abs=tol)
+        low, high = ratio_of_rounded(rate, by["sb3_reference", n, b]["world_steps_per_s"])
+        assert low <= r["vs_reference"] <= high
+        low, high = ratio_of_rounded(500 * 900, rate, digits=1, exact_a=True)
+        assert low <= r["paper_budget_s"] <= high
         if n == 5:
-            ratio, tol = ratio_of_rounded(by[lrn, 3, b]["world_steps_per_s"], rate)
-            assert r["slowdown_vs_3"] == pytest.approx(ratio, abs=tol)
+            low, high = ratio_of_rounded(by[lrn, 3, b]["world_steps_per_s"], rate)
+            assert low <= r["slowdown_vs_3"] <= high
         else:
             assert "slowdown_vs_3" not in r
 

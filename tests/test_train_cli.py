@@ -150,7 +150,7 @@ def test_print_config_shows_the_resolved_config_and_trains_nothing(tmp_path: Pat
         "--out", str(tmp_path / "runs"),
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.startswith(f"# {inset}, resolved --set world.n_drones=5 --set seed=4\n")
+    assert proc.stdout.startswith(f"# {inset}, resolved --set world.n_drones=5 --seed 4\n")
     printed = tmp_path / "printed.yaml"
     printed.write_text(proc.stdout)
     expected = load_config(inset, ["world.n_drones=5", "seed=4"])

@@ -21,7 +21,7 @@ from dronesearch.experiment.errors import ConfigError, TrainingInterruptedError,
 from dronesearch.experiment.rundir import has_checkpoint, read_metrics, run_status
 from dronesearch.sweeps.study_spec import load_study, trial_config
 from dronesearch.sweeps.tune import run_study
-from dronesearch.sweeps.tune_storage import open_study
+from dronesearch.sweeps.tune_storage import FINGERPRINT, check_fingerprint, fingerprint, open_study
 from dronesearch.sweeps.tune_trial import PruningHook, suggest, trial_dir
 from dronesearch.train.complete import adopt_run, complete_run
 from dronesearch.train.run import train_run
@@ -164,6 +164,20 @@ def test_a_tiny_study_writes_its_folder_and_resumes(tmp_path, capsys):
     other = write_study(tmp_path, pruning=NO_PRUNING.replace("episodes: 4", "episodes: 5"))
     assert cli.main(["tune", str(other), "--out", str(out), "--no-progress"]) == 2
     assert "pruning.episodes" in capsys.readouterr().err
+
+
+def test_a_base_written_another_way_is_the_same_study(tmp_path):
+    study = load_study(write_study(tmp_path))
+    opt = optuna.create_study(direction="maximize")  # in memory
+    stored = fingerprint(study)
+    stored["base"] = {k: v for k, v in stored["base"].items() if k != "seed"}  # a default left out
+    stored["base"]["learner"] = {**stored["base"].get("learner", {}), "ent_coef": 0.001}  # default
+    opt.set_user_attr(FINGERPRINT, stored)
+    check_fingerprint(opt, study, tmp_path)  # the same resolved base: accepted
+    stored["base"]["learner"]["ent_coef"] = 0.5
+    opt.set_user_attr(FINGERPRINT, stored)
+    with pytest.raises(UserError, match=r"base\.learner\.ent_coef"):
+        check_fingerprint(opt, study, tmp_path)
 
 
 def test_an_invalid_combination_is_a_failed_trial_not_a_crash(tmp_path, capsys):

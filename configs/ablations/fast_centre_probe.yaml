@@ -5,7 +5,8 @@
 # pointing at that probe), and the `stagnation` feature (docs/REPRODUCTION.md, "A way out of
 # the loop"). This one probes every cell at its centre, so the strips along the walls can
 # stay unswept in the drone's own memory. The other ablations here are written against this
-# file (`base: fast_centre_probe.yaml`), so it must stay as measured.
+# file (`base: fast_centre_probe.yaml`; fast_untuned.yaml through fast_time_only.yaml), so it
+# must stay as measured.
 #
 # The paper's method (DA2C: an independent SB3 A2C per drone, separate 200-100 ReLU actor and
 # critic) in the paper's world, with what makes it learn well and fast on a CPU:
