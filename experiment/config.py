@@ -12,11 +12,11 @@ eval:     {...}   # eval.config.EvalConfig
 ```
 
 A config with ``base:`` holds only what it changes: its sections are merged key by key over
-the base file's (itself perhaps based on another), and a list or a value replaces the base's
-whole. ``load_config`` reads the file, follows its ``base`` chain, applies ``--set
-key.path=value`` overrides and validates the whole. Any problem raises ``ConfigError``
-naming the key path, the bad value and what is allowed (and the nearest valid key for a
-misspelt one).
+the base file's (itself perhaps based on another), and a list, a value or a mapping that is
+data (``train.teammates``) replaces the base's whole. ``load_config`` reads the file,
+follows its ``base`` chain, applies ``--set key.path=value`` overrides and validates the
+whole. Any problem raises ``ConfigError`` naming the key path, the bad value and what is
+allowed (and the nearest valid key for a misspelt one).
 """
 
 from __future__ import annotations
