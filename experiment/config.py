@@ -22,7 +22,6 @@ allowed (and the nearest valid key for a misspelt one).
 from __future__ import annotations
 
 import argparse
-import contextlib
 import difflib
 import math
 import os
@@ -125,17 +124,15 @@ def load_config(
 ) -> ExperimentConfig:
     """Read a YAML experiment config, apply ``key.path=value`` overrides and validate it."""
     data: dict[str, Any] = {}
+    chain: list[Path] = []  # the files read: this one, then its bases
     if path is not None:
-        data = read_config_data(path)
+        data = _read_with_bases(Path(path), chain)
     for item in overrides or []:
         apply_override(data, item)
-    try:
-        return validate_config(data, source=str(path) if path else "config")
-    except ConfigError as exc:  # name the base files too: a bad key may be in one of them
-        source = config_source(path) if path is not None else ""
-        if source and source != str(path):
-            raise ConfigError(source + str(exc).removeprefix(str(path))) from None
-        raise
+    source = str(path) if path is not None else "config"
+    if len(chain) > 1:  # name the base files too: a bad key may be in one of them
+        source += f" (over {', then '.join(str(p) for p in chain[1:])})"
+    return validate_config(data, source=source)
 
 
 def read_yaml(path: str | Path) -> dict[str, Any]:
@@ -231,15 +228,6 @@ def _section_model(model: type[BaseModel], key: str) -> type[BaseModel] | None:
         return None
     args = typing.get_args(field.annotation) or (field.annotation,)
     return next((a for a in args if isinstance(a, type) and issubclass(a, BaseModel)), None)
-
-
-def config_source(path: str | Path) -> str:
-    """How errors name a config file: the file, and the bases it was written against."""
-    chain: list[Path] = []
-    with contextlib.suppress(ConfigError):
-        _read_with_bases(Path(path), chain)
-    bases = ", then ".join(str(p) for p in chain[1:])
-    return f"{path} (over {bases})" if bases else str(path)
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):
@@ -362,6 +350,18 @@ def _allowed_keys(loc: list[str]) -> list[str]:
             return []
         model = ann
     return list(model.model_fields)
+
+
+def as_resolved(data: dict[str, Any]) -> dict[str, Any]:
+    """A stored config's plain data through today's types (every default filled in).
+
+    So that the same config written another way (a key given at its default, a key added
+    since) compares equal; data today's types refuse comes back as it was.
+    """
+    try:
+        return ExperimentConfig.model_validate(data).to_dict()
+    except ValueError:
+        return data
 
 
 def diff_key_paths(a: Any, b: Any, prefix: str = "") -> list[str]:

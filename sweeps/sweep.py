@@ -33,7 +33,7 @@ from types import FrameType
 from typing import Any
 
 from dronesearch.experiment import records, rundir
-from dronesearch.experiment.config import ExperimentConfig, diff_key_paths
+from dronesearch.experiment.config import ExperimentConfig, as_resolved, diff_key_paths
 from dronesearch.experiment.errors import STOP_SIGNALS, TrainingInterruptedError, UserError
 from dronesearch.experiment.lock import folder_lock
 from dronesearch.sweeps.backends import Backend
@@ -245,10 +245,7 @@ def stale_trials(tasks: list[TrialTask]) -> dict[str, str]:
         if old is None:
             continue
         new = records.jsonable(task.config)
-        try:  # through today's types: a key added since, with its default, is no change
-            then = ExperimentConfig.model_validate(old.get("config") or {}).to_dict()
-        except ValueError:
-            then = old.get("config") or {}
+        then = as_resolved(old.get("config") or {})  # a key added since is no change
         if then != new:
             stale[task.trial_id] = ", ".join(diff_key_paths(then, new)[:3]) or "config"
     return stale

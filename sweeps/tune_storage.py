@@ -16,7 +16,7 @@ import numpy as np
 import optuna
 from optuna.trial import TrialState
 
-from dronesearch.experiment.config import ExperimentConfig, diff_key_paths
+from dronesearch.experiment.config import as_resolved, diff_key_paths
 from dronesearch.experiment.errors import UserError
 from dronesearch.sweeps.study_spec import Study
 from dronesearch.sweeps.tune_report import counts
@@ -87,12 +87,7 @@ def _comparable(print_: dict[str, Any]) -> dict[str, Any]:
     The same config written another way (a key now given at its default, or inherited
     through a ``base:`` chain) is no change, as for a sweep's trials.
     """
-    base = print_.get("base") or {}
-    try:
-        resolved = ExperimentConfig.model_validate({**base, "name": "x", "seed": 0}).to_dict()
-    except ValueError:
-        resolved = base
-    return {**print_, "base": resolved}
+    return {**print_, "base": as_resolved({**(print_.get("base") or {}), "name": "x", "seed": 0})}
 
 
 def check_fingerprint(opt: optuna.Study, study: Study, study_dir: Path) -> None:
