@@ -250,6 +250,12 @@ class WorldConfig(_Strict):
     """Commanded speed of a move action, m/s."""
     yaw_step_deg: float = Field(30.0, gt=0.0, lt=360.0)
     """Camera rotation of one yaw action, degrees."""
+    geofence_m: float | None = Field(None, gt=0.0)
+    """Beyond the paper (``None``, off, by default): each drone's flight controller refuses a
+    move toward a wall nearer than this many metres, and the drone hovers that step instead
+    (it keeps its heading, its camera holds, it pays the step cost). Noise or wind can still
+    carry a drone out. ``agents.baselines.safe_wall_margin_m`` gives a margin from which no
+    move crosses a wall under the configured noise (1.6 m in the paper's world)."""
     noise: NoiseConfig = Field(default_factory=NoiseConfig)
     camera: CameraConfig = Field(default_factory=CameraConfig)
     reward: RewardConfig = Field(default_factory=RewardConfig)
@@ -279,6 +285,17 @@ class WorldConfig(_Strict):
         if side <= 2 * self.start_margin_m:
             raise ValueError(
                 f"start_margin_m = {self.start_margin_m} does not fit the "
+                f"{self.area_width_m} x {self.area_height_m} m area: it must be below half "
+                f"the shorter side ({side / 2} m)"
+            )
+        return self
+
+    @model_validator(mode="after")
+    def _geofence_fits_the_area(self) -> WorldConfig:
+        side = min(self.area_width_m, self.area_height_m)
+        if self.geofence_m is not None and self.geofence_m >= side / 2:
+            raise ValueError(
+                f"geofence_m = {self.geofence_m} leaves no room to move in the "
                 f"{self.area_width_m} x {self.area_height_m} m area: it must be below half "
                 f"the shorter side ({side / 2} m)"
             )

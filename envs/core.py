@@ -15,6 +15,8 @@ open):
 * A target inside the camera sector of an operative drone is detected with probability
   ``1 - p_miss`` per step and counts once. Its position is then estimated from the drone's
   GPS position and a noisy range and bearing.
+* Beyond the paper, off by default: with ``geofence_m`` a move toward a wall nearer than that
+  is refused and the drone hovers instead (a flight controller's geofence).
 * A drone that leaves the area pays ``crash_penalty`` on that step and is inoperative for the
   rest of the episode: no moves, no camera, no step cost.
 * Episodes terminate when all targets are found or every drone is inoperative, and are
@@ -133,6 +135,7 @@ class BatchedSearchWorld:
         self._zeros64 = np.zeros((n_worlds, cfg.n_drones))
         self._step_costs = np.full((n_worlds, cfg.n_drones), -cfg.reward.step_cost)
         self._area = np.array([cfg.area_width_m, cfg.area_height_m], dtype=FLOAT)
+        self._geofence = None if cfg.geofence_m is None else FLOAT(cfg.geofence_m)
         self._camera = Sector(cfg)
         self._ones_n = np.ones(cfg.n_drones)
         self._observe = ObservationBuilder(cfg)
@@ -343,6 +346,8 @@ class BatchedSearchWorld:
         noise *= self._noise_std
         command = noise + np.take(self._commands, a, axis=1)  # perturbed direction, speed, turn
         move = acted & self._is_move[a]
+        if self._geofence is not None:
+            move &= ~self._fenced(a)
         self.heading = np.where(move, command[0], self.heading)
         self.speed = np.where(move, np.maximum(command[1], _ZERO), self._zeros)
         # A turn action rotates the camera while the drone hovers; the yaw is perturbed on
@@ -364,6 +369,15 @@ class BatchedSearchWorld:
             return None
         crashed: np.ndarray = acted & (outside[..., 0] | outside[..., 1])
         return crashed if any_true(crashed) else None
+
+    def _fenced(self, a: np.ndarray) -> np.ndarray:
+        """(B, N) the move actions the geofence refuses: toward a wall nearer than the fence."""
+        x, y = self.pos[..., 0], self.pos[..., 1]
+        width, height = self._area
+        # the room ahead of each move action, in MOVE_DIRECTIONS order: north, east, south, west
+        ahead = np.choose(np.minimum(a, 3), (height - y, width - x, y, x))
+        fenced: np.ndarray = self._is_move[a] & (ahead < self._geofence)
+        return fenced
 
     def _detect(self, looking: np.ndarray) -> np.ndarray | None:
         """Mark targets in an operative drone's camera sector as found.

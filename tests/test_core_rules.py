@@ -251,3 +251,43 @@ def test_integral_floats_and_other_int_dtypes_are_accepted():
     w.step(np.array([[0.0, 4.0, 5.0]]))
     w.step(np.array([[1, 2, 3]], dtype=np.uint8))
     w.step(np.array([[1, 2, 3]], dtype=np.int32))
+
+
+# ------------------------------------------------------------------------------ geofence
+def test_geofence_refuses_moves_toward_a_near_wall_and_the_drone_hovers():
+    w = quiet_world(n_drones=4, n_targets=1, geofence_m=1.6)
+    # each drone 1.5 m from one wall, moving toward it: north, east, south, west
+    put(w, [[[30.0, 43.5], [58.5, 20.0], [30.0, 1.5], [1.5, 20.0]]], 90.0)
+    heading = w.heading.copy()
+    start = w.pos.copy()
+    r = w.step(np.array([[NORTH, EAST, SOUTH, WEST]]))
+    assert not r.crashed.any() and w.operative.all()
+    assert np.array_equal(w.pos, start) and np.array_equal(w.heading, heading)
+    assert (w.speed == 0.0).all()
+    assert r.rewards[0].tolist() == pytest.approx([-0.1] * 4)  # a hover pays the step cost
+    # away from the wall, or along it, the fence lets the drone move
+    w.step(np.array([[SOUTH, NORTH, EAST, NORTH]]))
+    moved = [[30.0, 42.5], [58.5, 21.0], [31.0, 1.5], [1.5, 21.0]]
+    np.testing.assert_allclose(w.pos[0], moved, atol=1e-5)
+
+
+def test_geofence_lets_a_drone_close_in_to_the_fence_but_not_past_it():
+    w = quiet_world(n_drones=1, n_targets=1, geofence_m=1.6)
+    put(w, [[[55.0, 20.0]]])
+    xs = []
+    for _ in range(6):
+        w.step(np.array([[EAST]]))
+        xs.append(float(w.pos[0, 0, 0]))
+    assert xs == pytest.approx([56.0, 57.0, 58.0, 59.0, 59.0, 59.0])  # 1 m short of the wall
+
+
+def test_without_a_geofence_the_same_move_crashes():
+    w = quiet_world(n_drones=1, n_targets=1)
+    put(w, [[[59.5, 20.0]]])
+    assert w.step(np.array([[EAST]])).crashed.all()
+
+
+@pytest.mark.parametrize("fence", [22.5, 30.0])
+def test_a_geofence_that_leaves_no_room_is_refused(fence):
+    with pytest.raises(ValueError, match="geofence_m"):
+        WorldConfig(geofence_m=fence)
