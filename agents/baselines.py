@@ -130,7 +130,9 @@ class SweepPolicy:
         # Bands along the long side: u is the along-band axis, v the across-band axis.
         self.transposed = self.h > self.w
         self.u_len, self.v_len = (self.h, self.w) if self.transposed else (self.w, self.h)
-        self.margin = params.sweep_wall_margin_m
+        # In a geofenced world a waypoint nearer a wall than the fence cannot be reached.
+        fence = world.geofence_m or 0.0
+        self.margin = max(params.sweep_wall_margin_m, fence)
         self.tol_v = params.sweep_lateral_tolerance_m
         self.tol_u = 0.5 * world.speed_mps * world.dt_s
         cam = world.camera

@@ -162,6 +162,14 @@ def test_sweep_is_near_optimal_with_noise():
     assert out["team_return"].mean() >= 2600  # the bound is 2700 - 0.3 n
 
 
+def test_sweep_plans_inside_a_geofence():
+    # With its 1 m margin the sweep would wait for ever at a pass end the fence refuses.
+    fenced = PAPER.model_copy(update={"geofence_m": 1.6})
+    out = play_episodes(fenced, baseline_team("sweep", fenced, PARAMS, seed=0), 100, 100, seed=11)
+    assert out["success"].mean() >= 0.98
+    assert out["team_return"].mean() >= 2600
+
+
 @pytest.mark.parametrize("name", BASELINES)
 def test_baselines_need_the_paper_features(name):
     cfg = WorldConfig(observation={"features": ["coverage"]})
