@@ -5,8 +5,10 @@ Markdown row per grid point: the greedy return per seed, their mean and std, the
 episodes finding every target, crashes, the sweep's return on the same episodes, learned /
 sweep, and the training times. A grid point can be taken from another sweep that trained
 the same config and seeds (the 3 x 3 point is fast.yaml itself) with --extra VALUE=SWEEP_DIR;
-its trials join those of VALUE (a seed found in both counts once). Failed trials are left
-out; the seeds column says how many each row has.
+its trials join those of VALUE (a seed found in both counts once; a sweep that has KEY in
+its grid gives its VALUE trials only); --where KEY=VALUE keeps only the extra sweeps'
+trials with that grid value (repeatable). Failed trials are left out; the seeds column says
+how many each row has.
 
     python docs/goal2/table.py runs/sweeps/fig8_targets world.n_targets \
         --extra 3=runs/sweeps/issue9_entropy_decay --seeds 0 1 2
@@ -49,6 +51,7 @@ def main() -> None:
     parser.add_argument("sweep_dir", type=Path)
     parser.add_argument("key", help="the grid key, e.g. world.n_targets")
     parser.add_argument("--extra", action="append", default=[], help="VALUE=SWEEP_DIR")
+    parser.add_argument("--where", action="append", default=[], help="KEY=VALUE")
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     args = parser.parse_args()
     args.seeds = set(args.seeds)
@@ -56,11 +59,18 @@ def main() -> None:
     for t in trials(args.sweep_dir):
         if t["seed"] in args.seeds:
             points.setdefault(t[args.key], []).append(t)
+    where = [(k, json.loads(v)) for k, v in (w.split("=", 1) for w in args.where)]
     for extra in args.extra:
         text, folder = extra.split("=", 1)
-        rows = points.setdefault(json.loads(text), [])  # "3" -> 3, "0.5" -> 0.5
+        value = json.loads(text)  # "3" -> 3, "0.5" -> 0.5
+        rows = points.setdefault(value, [])
+        keep = [*where, (args.key, value)]  # a sweep with the key gives its VALUE trials only
         have = {t["seed"] for t in rows}
-        rows += [t for t in trials(Path(folder)) if t["seed"] in args.seeds - have]
+        rows += [
+            t
+            for t in trials(Path(folder))
+            if t["seed"] in args.seeds - have and all(t.get(k, v) == v for k, v in keep)
+        ]
     print(
         f"| {args.key.split('.')[-1]} | seeds | greedy per seed | mean +- std | all found | "
         "crashes / ep. | sweep | learned / sweep | training time |"
