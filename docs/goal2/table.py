@@ -1,14 +1,14 @@
 r"""The issue-9 goal-2 table: each grid point's learned team against the scripted sweep.
 
-Reads the ``summary.json`` of finished sweeps (``dronesearch sweep``) and prints one
-Markdown row per grid point: the greedy return per seed, their mean and std, the share of
-episodes finding every target, crashes, the sweep's return on the same episodes, learned /
-sweep, and the training times. A grid point can be taken from another sweep that trained
-the same config and seeds (the 3 x 3 point is fast.yaml itself) with --extra VALUE=SWEEP_DIR;
-its trials join those of VALUE (a seed found in both counts once; a sweep that has KEY in
-its grid gives its VALUE trials only); --where KEY=VALUE keeps only the extra sweeps'
-trials with that grid value (repeatable). Failed trials are left out; the seeds column says
-how many each row has.
+Reads the ``summary.json`` of finished sweeps (``dronesearch sweep``), or the summary CSVs
+committed from them, and prints one Markdown row per grid point: the greedy return per seed,
+their mean and std, the share of episodes finding every target, crashes, the sweep's return
+on the same episodes, learned / sweep, and the training times. Several sources of one grid
+are merged (a seed found twice counts once). A grid point can be taken from another sweep
+that trained the same config and seeds (the 3 x 3 point is fast.yaml itself) with --extra
+VALUE=SWEEP_DIR: its trials join those of VALUE (a sweep that has KEY in its grid gives its
+VALUE trials only); --where KEY=VALUE keeps only the extra sweeps' trials with that grid
+value (repeatable). Failed trials are left out; the seeds column says how many each row has.
 
     python docs/goal2/table.py runs/sweeps/fig8_targets world.n_targets \
         --extra 3=runs/sweeps/issue9_entropy_decay --seeds 0 1 2
@@ -17,16 +17,29 @@ how many each row has.
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import statistics
 from pathlib import Path
 from typing import Any
 
 
-def trials(sweep_dir: Path) -> list[dict[str, Any]]:
-    """The finished (status ok) trial rows of a sweep's summary.json."""
-    summary = json.loads((sweep_dir / "summary.json").read_text())
-    return [t for t in summary["trials"] if t["status"] == "ok"]
+def trials(source: Path) -> list[dict[str, Any]]:
+    """The finished (status ok) trials of a sweep folder's summary.json, or of a summary CSV."""
+    if source.suffix == ".csv":
+        with source.open(newline="") as f:
+            rows = [{k: _number(v) for k, v in r.items()} for r in csv.DictReader(f)]
+    else:
+        rows = json.loads((source / "summary.json").read_text())["trials"]
+    return [t for t in rows if t["status"] == "ok"]
+
+
+def _number(text: str) -> Any:
+    """A CSV cell as the number it spells, else the text."""
+    try:
+        return json.loads(text)
+    except ValueError:
+        return text
 
 
 def row(value: Any, rows: list[dict[str, Any]]) -> str:
@@ -48,7 +61,9 @@ def row(value: Any, rows: list[dict[str, Any]]) -> str:
 def main() -> None:
     """Print the table."""
     parser = argparse.ArgumentParser(description=(__doc__ or "").split("\n\n")[0])
-    parser.add_argument("sweep_dir", type=Path)
+    parser.add_argument(
+        "sweeps", type=Path, nargs="+", help="sweep folders or summary CSVs of the same grid"
+    )
     parser.add_argument("key", help="the grid key, e.g. world.n_targets")
     parser.add_argument("--extra", action="append", default=[], help="VALUE=SWEEP_DIR")
     parser.add_argument("--where", action="append", default=[], help="KEY=VALUE")
@@ -56,9 +71,11 @@ def main() -> None:
     args = parser.parse_args()
     args.seeds = set(args.seeds)
     points: dict[Any, list[dict[str, Any]]] = {}
-    for t in trials(args.sweep_dir):
-        if t["seed"] in args.seeds:
-            points.setdefault(t[args.key], []).append(t)
+    for sweep in args.sweeps:
+        for t in trials(sweep):
+            rows = points.setdefault(t[args.key], [])
+            if t["seed"] in args.seeds and t["seed"] not in {r["seed"] for r in rows}:
+                rows.append(t)
     where = [(k, json.loads(v)) for k, v in (w.split("=", 1) for w in args.where)]
     for extra in args.extra:
         text, folder = extra.split("=", 1)
