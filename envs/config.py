@@ -68,6 +68,10 @@ class RewardConfig(_Strict):
     """Individual cost paid by each operative drone on every step."""
     crash_penalty: float = Field(500.0, ge=0.0)
     """Individual penalty for leaving the area (the drone is then inoperative)."""
+    geofence_penalty: float = Field(0.0, ge=0.0)
+    """Beyond the paper: individual penalty for a move the geofence (``geofence_m``) refuses;
+    the drone stays operative. With ``crash_penalty``'s value, a move into the fence costs
+    what a crash does, but the drone lives on to learn what to do instead."""
 
 
 class ObservationConfig(_Strict):
@@ -293,6 +297,11 @@ class WorldConfig(_Strict):
     @model_validator(mode="after")
     def _geofence_fits_the_area(self) -> WorldConfig:
         side = min(self.area_width_m, self.area_height_m)
+        if self.geofence_m is None and self.reward.geofence_penalty:
+            raise ValueError(
+                f"reward.geofence_penalty = {self.reward.geofence_penalty} needs a geofence: "
+                "set geofence_m, or the penalty to 0"
+            )
         if self.geofence_m is not None and self.geofence_m >= side / 2:
             raise ValueError(
                 f"geofence_m = {self.geofence_m} leaves no room to move in the "

@@ -275,7 +275,8 @@ class BatchedSearchWorld:
         a = self.validate_actions(actions)
         live = ~self.ended
         acted = self.operative & live[:, None]
-        crashed = self._fly(a, acted)
+        fenced = None if self._geofence is None else acted & self._fenced(a)
+        crashed = self._fly(a, acted, fenced)
         any_crash = crashed is not None
         looking = acted
         if crashed is None:
@@ -295,6 +296,8 @@ class BatchedSearchWorld:
         # operative; a drone's episode ends at its crash, it earns nothing afterwards.
         r = self.cfg.reward
         individual = np.where(acted, self._step_costs, self._zeros64)
+        if fenced is not None and r.geofence_penalty:
+            individual -= r.geofence_penalty * fenced
         if any_crash:
             individual -= r.crash_penalty * crashed
             self.crashes += count(crashed).astype(np.int64)
@@ -335,8 +338,10 @@ class BatchedSearchWorld:
                 self.ended[idx] = True
         return result
 
-    def _fly(self, a: np.ndarray, acted: np.ndarray) -> np.ndarray | None:
-        """Move and turn the drones that act.
+    def _fly(
+        self, a: np.ndarray, acted: np.ndarray, fenced: np.ndarray | None
+    ) -> np.ndarray | None:
+        """Move and turn the drones that act; a ``fenced`` (B, N) move is not made: a hover.
 
         Returns (B, N) the drones that left the area on this step, or None if none did.
         """
@@ -346,8 +351,8 @@ class BatchedSearchWorld:
         noise *= self._noise_std
         command = noise + np.take(self._commands, a, axis=1)  # perturbed direction, speed, turn
         move = acted & self._is_move[a]
-        if self._geofence is not None:
-            move &= ~self._fenced(a)
+        if fenced is not None:
+            move &= ~fenced
         self.heading = np.where(move, command[0], self.heading)
         self.speed = np.where(move, np.maximum(command[1], _ZERO), self._zeros)
         # A turn action rotates the camera while the drone hovers; the yaw is perturbed on

@@ -281,6 +281,22 @@ def test_geofence_lets_a_drone_close_in_to_the_fence_but_not_past_it():
     assert xs == pytest.approx([56.0, 57.0, 58.0, 59.0, 59.0, 59.0])  # 1 m short of the wall
 
 
+def test_a_geofence_penalty_charges_a_refused_move_and_the_drone_lives_on():
+    w = quiet_world(n_drones=2, n_targets=1, geofence_m=1.6, reward={"geofence_penalty": 500.0})
+    put(w, [[[58.5, 20.0], [30.0, 20.0]]])
+    r = w.step(np.array([[EAST, EAST]]))
+    assert r.rewards[0].tolist() == pytest.approx([-500.1, -0.1])
+    assert w.operative.all() and not r.crashed.any() and w.crashes[0] == 0
+    assert w.team_return[0] == pytest.approx(-500.2)
+    r = w.step(np.array([[NORTH, EAST]]))  # along the wall: no penalty
+    assert r.rewards[0].tolist() == pytest.approx([-0.1, -0.1])
+
+
+def test_a_geofence_penalty_without_a_geofence_is_refused():
+    with pytest.raises(ValueError, match=r"geofence_penalty = 500\.0 needs a geofence"):
+        WorldConfig(reward={"geofence_penalty": 500.0})
+
+
 def test_without_a_geofence_the_same_move_crashes():
     w = quiet_world(n_drones=1, n_targets=1)
     put(w, [[[59.5, 20.0]]])
