@@ -25,6 +25,7 @@ import argparse
 import difflib
 import math
 import os
+import re
 import typing
 from pathlib import Path
 from typing import Any
@@ -36,7 +37,7 @@ from dronesearch.agents.config import BaselinesConfig, LearnerConfig
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.observation import observation_layout
 from dronesearch.experiment.errors import ConfigError
-from dronesearch.experiment.sections import EvalConfig, TrainConfig
+from dronesearch.experiment.sections import EvalConfig, TrainConfig, training_world
 
 
 class ExperimentConfig(BaseModel):
@@ -67,6 +68,16 @@ class ExperimentConfig(BaseModel):
         if len(self.train.teammates) >= n:
             raise ValueError("train.teammates drives every drone: leave at least one learner")
         return self
+
+    @model_validator(mode="after")
+    def _training_world_is_valid(self) -> ExperimentConfig:
+        training_world(self.world, self.train.world)
+        return self
+
+    @property
+    def training_world(self) -> WorldConfig:
+        """The world the run trains in: ``world`` with ``train.world`` over it."""
+        return training_world(self.world, self.train.world)
 
     @model_validator(mode="after")
     def _fits_in_memory(self) -> ExperimentConfig:
@@ -319,6 +330,9 @@ def _non_finite(data: Any, prefix: str = "") -> list[str]:
     return []
 
 
+_KEY_PATH_FIRST = re.compile(r"^[a-z_]+(\.[a-z_0-9]+)+[: ]")
+
+
 def _describe(err: Any, data: dict[str, Any]) -> str:
     loc = [str(p) for p in err["loc"]]
     path = ".".join(loc)
@@ -331,6 +345,8 @@ def _describe(err: Any, data: dict[str, Any]) -> str:
     msg = err["msg"]
     if err["type"] == "value_error":
         msg = msg.removeprefix("Value error, ")
+    if not loc and _KEY_PATH_FIRST.match(msg):  # a rule across sections names its key path
+        return msg
     if isinstance(value, dict) or not loc:  # a rule across several keys of a section
         return f"{path or '(top level)'}: {msg}"
     return f"{path}: {value!r} is not allowed: {msg}"

@@ -272,3 +272,34 @@ def test_data_mappings_are_replaced_not_merged(tmp_path):
     assert b.train.teammates == {2: "sweep"} and b.train.n_worlds == 2
     assert load_config(tmp_path / "c.yaml").train.teammates == {}
     assert b.name == "a"  # a based file without a name takes its base's
+
+
+# ------------------------------------------------------------------ training-only world
+def test_train_world_changes_the_training_world_only():
+    cfg = load_config(
+        None, ["train.world.geofence_m=1.6", "train.world.reward.geofence_penalty=500"]
+    )
+    trained = cfg.training_world
+    assert trained.geofence_m == 1.6 and trained.reward.geofence_penalty == 500.0
+    assert trained.reward.crash_penalty == cfg.world.reward.crash_penalty  # sections merge
+    assert cfg.world.geofence_m is None and cfg.world.reward.geofence_penalty == 0.0
+    plain = load_config(None)
+    assert plain.training_world == plain.world
+
+
+@pytest.mark.parametrize(
+    ("override", "fragments"),
+    [
+        ("train.world.geofence_m=-1", ["train.world.geofence_m", "-1 is not allowed", "greater"]),
+        ("train.world.geofenc=1", ["train.world.geofenc", "unknown key"]),
+        ("train.world.reward.geofence_penalty=5", ["train.world", "needs a geofence"]),
+        ("train.world.n_drones=2", ["train.world must keep world's team"]),
+        ("train.world.observation.features=[paper, time]", ["observation layout"]),
+    ],
+)
+def test_a_bad_train_world_names_its_key_path(override, fragments):
+    with pytest.raises(ConfigError) as err:
+        load_config(None, [override])
+    for fragment in fragments:
+        assert fragment in str(err.value), (fragment, str(err.value))
+    assert "(top level)" not in str(err.value)

@@ -152,3 +152,21 @@ def test_tensorboard_after_crash_and_resume_has_no_duplicates(
     assert steps == [r["world_steps"] for r in read_metrics(run_dir)]
     throughput = [e.step for e in acc.Scalars("time/world_steps_per_s")]
     assert throughput == sorted(set(throughput)) and throughput[-1] >= 640
+
+
+def test_train_world_is_the_world_the_learners_train_in(tmp_path: Path) -> None:
+    seen = []
+
+    class Spy(Coordinator):
+        def __init__(self, world: Any, *args: Any, **kwargs: Any) -> None:
+            seen.append(world)
+            super().__init__(world, *args, **kwargs)
+
+    sets = [*SETS, "train.world.geofence_m=1.6", "train.world.reward.geofence_penalty=500"]
+    cfg = load_config(SMOKE, sets)
+    run_dir = run_mod.train_run(cfg, tmp_path, progress=False, coordinator=Spy)
+    assert [w.geofence_m for w in seen] == [1.6]
+    assert seen[0].reward.geofence_penalty == 500.0
+    saved = yaml.safe_load((run_dir / "config.yaml").read_text())
+    assert saved["world"]["geofence_m"] is None  # evaluations play the world itself
+    assert saved["train"]["world"] == {"geofence_m": 1.6, "reward": {"geofence_penalty": 500}}

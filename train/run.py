@@ -203,11 +203,10 @@ class _Trainer:
         torch.set_num_threads(self.tc.torch_threads)
         ckpt.remove_temporaries(self.run_dir / rundir.CHECKPOINTS)  # a killed writer's
         tb = self.run_dir / rundir.TB
-        teammates = make_teammates(
-            self.tc.teammates, self.cfg.world, self.cfg.baselines, self.cfg.seed
-        )
+        world = self.cfg.training_world  # ``world`` unless ``train.world`` changes it
+        teammates = make_teammates(self.tc.teammates, world, self.cfg.baselines, self.cfg.seed)
         coord = self.make_coordinator(
-            self.cfg.world, self.cfg.learner, n_worlds=self.tc.n_worlds, seed=self.cfg.seed,
+            world, self.cfg.learner, n_worlds=self.tc.n_worlds, seed=self.cfg.seed,
             teammates=teammates or None,
             tensorboard_dir=str(tb) if self.tc.tensorboard else None,
             total_world_steps=self.tc.total_steps,
