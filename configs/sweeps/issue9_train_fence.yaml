@@ -1,0 +1,17 @@
+# Issue 9, goal 2: the crash-locked drone (docs/REPRODUCTION.md "Goal 2 with today's
+# fast.yaml"). configs/variants/fast_train_fence.yaml trains in a fenced world where a move
+# into the fence costs a crash's 500 but the drone flies on, and is evaluated in the paper's
+# world. The failing trials of fast.yaml first (2 drones seed 1, 2 targets seed 1, 5 drones
+# seed 2), then the five seeds of the 3 x 3 point (goal 1).
+#   dronesearch sweep configs/sweeps/issue9_train_fence.yaml --workers 2 --only 'n_drones=2__n_targets=3__seed=1' --only 'n_drones=3__n_targets=2__seed=1' --only 'n_drones=5__n_targets=3__seed=2'
+#   dronesearch sweep configs/sweeps/issue9_train_fence.yaml --workers 2 --only 'n_drones=3__n_targets=3__*'
+name: issue9_train_fence
+description: "fast.yaml trained with a fence that charges a crash's penalty, evaluated without it"
+base: ../variants/fast_train_fence.yaml
+grid:
+  world.n_drones: [2, 3, 5]
+  world.n_targets: [2, 3]
+seeds: [0, 1, 2, 3, 4]
+eval:
+  episodes: 500
+  policies: [learned, sweep]
