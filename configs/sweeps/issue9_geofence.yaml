@@ -8,6 +8,8 @@
 # 1.6 m (no move from there crosses a wall under the paper's noise) and the drone hovers
 # instead. The learners are unchanged DA2C, but the world is not the paper's: a labelled
 # variant, not the headline config.
+# Expected runtime on 2 cores (--workers 2): 4-6 minutes per trial of 2 or 3 drones and about
+# 8 for 5 drones, two side by side.
 #   dronesearch sweep configs/sweeps/issue9_geofence.yaml --only 'n_drones=2__n_targets=3__seed=1'
 name: issue9_geofence
 description: "fast.yaml in a world with a 1.6 m geofence, on the goal-2 grid points"

@@ -3,6 +3,8 @@
 # into the fence costs a crash's 500 but the drone flies on, and is evaluated in the paper's
 # world. The failing trials of fast.yaml first (2 drones seed 1, 2 targets seed 1, 5 drones
 # seed 2), then the five seeds of the 3 x 3 point (goal 1).
+# Expected runtime on 2 cores (--workers 2): 4-6 minutes per trial of 2 or 3 drones and about
+# 8 for 5 drones, two side by side.
 #   dronesearch sweep configs/sweeps/issue9_train_fence.yaml --workers 2 --only 'n_drones=2__n_targets=3__seed=1' --only 'n_drones=3__n_targets=2__seed=1' --only 'n_drones=5__n_targets=3__seed=2'
 #   dronesearch sweep configs/sweeps/issue9_train_fence.yaml --workers 2 --only 'n_drones=3__n_targets=3__*'
 name: issue9_train_fence
