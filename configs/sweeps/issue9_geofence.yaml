@@ -8,6 +8,11 @@
 # 1.6 m (no move from there crosses a wall under the paper's noise) and the drone hovers
 # instead. The learners are unchanged DA2C, but the world is not the paper's: a labelled
 # variant, not the headline config.
+# Result (docs/REPRODUCTION.md "The crash-locked drone"): 2 drones seed 1 scores 2657.6
+# greedy in the fenced world, no crash, every target found in every episode (fast.yaml:
+# 2136.0 in the paper's world); the scripted sweep, which plans its passes inside the fence,
+# scores 2667.2 there (2666.6 in the paper's world). One trial: the world is not the paper's,
+# so the test in the paper's world is the fence in training only (issue9_train_fence.yaml).
 # Expected runtime on 2 cores (--workers 2): 4-6 minutes per trial of 2 or 3 drones and about
 # 8 for 5 drones, two side by side.
 #   dronesearch sweep configs/sweeps/issue9_geofence.yaml --only 'n_drones=2__n_targets=3__seed=1'
