@@ -1,0 +1,19 @@
+# Issue 9, goal 2: configs/variants/fast_train_fence.yaml undoes the crash-locked drone, but
+# its 3 x 3 point falls to 2629.7 over five seeds (issue9_train_fence.yaml). In its first
+# million world-steps a drone can pay the fence's 500 many times per episode (training
+# returns down to -21,662), where a crash is paid once.
+# Hypothesis: a smaller fence penalty still teaches the drones to keep off the walls, without
+# the early storm of penalties. Seed 3 at 3 x 3 (the variant's worst, 2592.4) and 5 drones
+# seed 2 (a crash-locked trial of fast.yaml) first.
+# Expected runtime on 2 cores (--workers 2): 6 minutes per 3-drone trial, 9 for 5 drones.
+#   dronesearch sweep configs/sweeps/issue9_train_fence_penalty.yaml --workers 2 --only 'n_drones=3__*seed=3' --only 'n_drones=5__*seed=2'
+name: issue9_train_fence_penalty
+description: "the fence-in-training variant with a fence penalty of 50 instead of 500"
+base: ../variants/fast_train_fence.yaml
+grid:
+  world.n_drones: [3, 5]
+  train.world.reward.geofence_penalty: [50.0]
+seeds: [0, 1, 2, 3, 4]
+eval:
+  episodes: 500
+  policies: [learned, sweep]
