@@ -5,12 +5,14 @@
 # Hypothesis: a smaller fence penalty still teaches the drones to keep off the walls, without
 # the early storm of penalties. Seed 3 at 3 x 3 (the variant's worst, 2592.4) and 5 drones
 # seed 2 (a crash-locked trial of fast.yaml) first.
-# Result, two trials (docs/REPRODUCTION.md "The crash-locked drone"): seed 3 at 3 x 3 scores
-# 2657.0 (penalty 500: 2592.4; fast.yaml: 2641.6) and 5 drones seed 2 2561.6 with no crash
-# (96.4% of the sweep; penalty 500: 98.7%; fast.yaml: 82.6%, crash-locked). The lock stays
-# undone, the quality moves both ways: more seeds before anything is concluded.
+# Result (docs/REPRODUCTION.md "The crash-locked drone"): the 3 x 3 point scores 2647.0 +-
+# 16.7 over five seeds (2653.6, 2645.9, 2618.5, 2657.0, 2659.8; penalty 500: 2629.7 +- 23.7;
+# fast.yaml: 2653.6 +- 8.0), just short of goal 1 (seed 2 below 2620). 5 drones seed 2
+# stays unlocked, no crash, but scores 2561.6 (96.4% of the sweep; penalty 500: 98.7%;
+# fast.yaml: 82.6%, crash-locked). The remaining failing trials are the next runs.
 # Expected runtime on 2 cores (--workers 2): 6 minutes per 3-drone trial, 9 for 5 drones.
 #   dronesearch sweep configs/sweeps/issue9_train_fence_penalty.yaml --workers 2 --only 'n_drones=3__*seed=3' --only 'n_drones=5__*seed=2'
+#   dronesearch sweep configs/sweeps/issue9_train_fence_penalty.yaml --workers 2 --only 'n_drones=3__*'
 name: issue9_train_fence_penalty
 description: "the fence-in-training variant with a fence penalty of 50 instead of 500"
 base: ../variants/fast_train_fence.yaml
