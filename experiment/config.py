@@ -25,7 +25,6 @@ import argparse
 import difflib
 import math
 import os
-import re
 import typing
 from pathlib import Path
 from typing import Any
@@ -37,7 +36,7 @@ from dronesearch.agents.config import BaselinesConfig, LearnerConfig
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.observation import observation_layout
 from dronesearch.experiment.errors import ConfigError
-from dronesearch.experiment.sections import EvalConfig, TrainConfig, training_world
+from dronesearch.experiment.sections import EvalConfig, TrainConfig
 
 
 class ExperimentConfig(BaseModel):
@@ -69,15 +68,15 @@ class ExperimentConfig(BaseModel):
             raise ValueError("train.teammates drives every drone: leave at least one learner")
         return self
 
-    @model_validator(mode="after")
-    def _training_world_is_valid(self) -> ExperimentConfig:
-        training_world(self.world, self.train.world)
-        return self
-
     @property
     def training_world(self) -> WorldConfig:
-        """The world the run trains in: ``world`` with ``train.world`` over it."""
-        return training_world(self.world, self.train.world)
+        """The world the run trains in: ``world`` with ``train.world`` merged over it.
+
+        Merged as a based file's sections are; ``validate_config`` has checked it.
+        """
+        if not self.train.world:
+            return self.world
+        return WorldConfig.model_validate(_training_world_data(self))
 
     @model_validator(mode="after")
     def _fits_in_memory(self) -> ExperimentConfig:
@@ -290,9 +289,10 @@ def validate_config(data: dict[str, Any], source: str = "config") -> ExperimentC
     try:
         cfg = ExperimentConfig.model_validate(data)
     except ValidationError as exc:
-        lines = [_describe(err, data) for err in exc.errors()]
+        lines = [_describe(err) for err in exc.errors()]
         raise ConfigError(f"{source}: invalid config\n  " + "\n  ".join(lines)) from None
     lines = _booleans_as_numbers(data, ExperimentConfig) + _non_finite(cfg.to_dict())
+    lines += _training_world_problems(cfg)
     if lines:
         raise ConfigError(f"{source}: invalid config\n  " + "\n  ".join(lines))
     return cfg
@@ -330,14 +330,40 @@ def _non_finite(data: Any, prefix: str = "") -> list[str]:
     return []
 
 
-_KEY_PATH_FIRST = re.compile(r"^[a-z_]+(\.[a-z_0-9]+)+[: ]")
+def _training_world_data(cfg: ExperimentConfig) -> dict[str, Any]:
+    """``world``'s data with ``train.world`` merged over it (sections key by key)."""
+    return merge_over(cfg.world.model_dump(), cfg.train.world, WorldConfig)
 
 
-def _describe(err: Any, data: dict[str, Any]) -> str:
-    loc = [str(p) for p in err["loc"]]
+def _training_world_problems(cfg: ExperimentConfig) -> list[str]:
+    """Why ``train.world`` cannot be the world the run trains in, one line per problem."""
+    if not cfg.train.world:
+        return []
+    data = _training_world_data(cfg)
+    try:
+        trained = WorldConfig.model_validate(data)
+    except ValidationError as exc:
+        return [_describe(err, ("train", "world"), WorldConfig) for err in exc.errors()]
+    if trained.n_drones != cfg.world.n_drones or (
+        observation_layout(trained) != observation_layout(cfg.world)
+    ):
+        return [
+            "train.world must keep world's team (n_drones) and observation layout "
+            "(observation.features and the grid they cover): the trained models play world"
+        ]
+    return []
+
+
+def _describe(err: Any, prefix: tuple[str, ...] = (), root: type[BaseModel] | None = None) -> str:
+    """One line for a pydantic error of section ``root`` at key path ``prefix``.
+
+    ``root`` is the whole config by default.
+    """
+    rel = [str(p) for p in err["loc"]]
+    loc = [*prefix, *rel]
     path = ".".join(loc)
     if err["type"] == "extra_forbidden":
-        allowed = _allowed_keys(loc[:-1]) + ([BASE_KEY] if len(loc) == 1 else [])
+        allowed = _allowed_keys(rel[:-1], root) + ([BASE_KEY] if len(loc) == 1 else [])
         close = difflib.get_close_matches(loc[-1], allowed, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         return f"{path}: unknown key{hint} (allowed: {', '.join(sorted(allowed))})"
@@ -345,16 +371,17 @@ def _describe(err: Any, data: dict[str, Any]) -> str:
     msg = err["msg"]
     if err["type"] == "value_error":
         msg = msg.removeprefix("Value error, ")
-    if not loc and _KEY_PATH_FIRST.match(msg):  # a rule across sections names its key path
-        return msg
     if isinstance(value, dict) or not loc:  # a rule across several keys of a section
         return f"{path or '(top level)'}: {msg}"
     return f"{path}: {value!r} is not allowed: {msg}"
 
 
-def _allowed_keys(loc: list[str]) -> list[str]:
-    """Field names of the config section at ``loc`` (for "did you mean" hints)."""
-    model: type[BaseModel] = ExperimentConfig
+def _allowed_keys(loc: list[str], root: type[BaseModel] | None = None) -> list[str]:
+    """Field names of the section at ``loc`` under ``root``, for "did you mean" hints.
+
+    ``root`` is the whole config by default.
+    """
+    model: type[BaseModel] = ExperimentConfig if root is None else root
     for part in loc:
         if part.isdigit():  # an item of a list of sections (world.failures.scheduled.0)
             continue

@@ -8,11 +8,9 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from dronesearch.agents.baselines import BaselineName
-from dronesearch.envs.config import WorldConfig
-from dronesearch.envs.observation import observation_layout
 
 TeammateName = BaselineName
 """A fixed teammate is one of the baselines (``agents.baselines``)."""
@@ -83,46 +81,3 @@ class EvalConfig(BaseModel):
     """Seed of the evaluation episodes (separate from the training seed)."""
     policies: list[PolicyName] = Field(default_factory=lambda: list(DEFAULT_POLICIES))
     """Policies played, in order (``learned`` only with a run folder)."""
-
-
-def training_world(world: WorldConfig, changes: dict[str, Any]) -> WorldConfig:
-    """The world a run trains in: ``world`` with ``train.world``'s ``changes`` merged over it.
-
-    Raises ``ValueError`` naming the ``train.world`` key path of a bad value, or saying why the
-    trained models could not play ``world`` (another team or observation layout).
-    """
-    if not changes:
-        return world
-    try:
-        trained = WorldConfig.model_validate(_merged(world.model_dump(), changes))
-    except ValidationError as exc:
-        lines = []
-        for err in exc.errors():
-            path = ".".join(["train.world", *(str(p) for p in err["loc"])])
-            msg = str(err["msg"]).removeprefix("Value error, ")
-            if err["type"] == "extra_forbidden":
-                lines.append(f"{path}: unknown key (train.world takes the keys of world)")
-            elif isinstance(err.get("input"), dict):  # a rule across several keys
-                lines.append(f"{path}: {msg}")
-            else:
-                lines.append(f"{path}: {err.get('input')!r} is not allowed: {msg}")
-        raise ValueError("; ".join(lines)) from None
-    if trained.n_drones != world.n_drones or observation_layout(trained) != observation_layout(
-        world
-    ):
-        raise ValueError(
-            "train.world must keep world's team (n_drones) and observation layout "
-            "(observation.features and the grid they cover): the trained models play world"
-        )
-    return trained
-
-
-def _merged(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
-    """``base`` with ``changes`` over it: mappings merge key by key, anything else replaces."""
-    out = dict(base)
-    for key, value in changes.items():
-        old = out.get(key)
-        out[key] = (
-            _merged(old, value) if isinstance(old, dict) and isinstance(value, dict) else value
-        )
-    return out
