@@ -7,8 +7,8 @@
 # the drone keeps trying the moves that do not crash. The failing trials first.
 # Result (docs/REPRODUCTION.md "The crash-locked drone"): rejected. 2 drones seed 1 and 2
 # targets seed 1 ran clean (98.2% and 99.4% of the sweep), but 5 drones seed 2 locked the
-# same drone 3 as without the floor (2182.9, 0.89 crashes / episode, 0.90 in training at the
-# end), and the five seeds of the 3 x 3 point fell to 2643.1 +- 12.4 (2653.0, 2637.1,
+# same drone 3 as without the floor (2182.9, 0.89 crashes / episode, 0.94 per training
+# episode over the last million world-steps), and the five seeds of the 3 x 3 point fell to 2643.1 +- 12.4 (2653.0, 2637.1,
 # 2626.3, 2642.2, 2657.1; fast.yaml: 2653.6 +- 8.0). The lock forms in the first million
 # world-steps, where the floor changes the entropy weight by under 5%, and once formed the
 # floor does not undo it.
