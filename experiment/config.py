@@ -36,7 +36,7 @@ from dronesearch.agents.config import BaselinesConfig, LearnerConfig
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.observation import observation_layout
 from dronesearch.experiment.errors import ConfigError
-from dronesearch.experiment.sections import EvalConfig, TrainConfig
+from dronesearch.experiment.sections import EvalConfig, MergeAs, TrainConfig
 
 
 class ExperimentConfig(BaseModel):
@@ -236,6 +236,9 @@ def _section_model(model: type[BaseModel], key: str) -> type[BaseModel] | None:
     field = model.model_fields.get(key)
     if field is None:
         return None
+    merge_as = next((m.model for m in field.metadata if isinstance(m, MergeAs)), None)
+    if merge_as is not None:
+        return merge_as
     args = typing.get_args(field.annotation) or (field.annotation,)
     return next((a for a in args if isinstance(a, type) and issubclass(a, BaseModel)), None)
 

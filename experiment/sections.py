@@ -6,11 +6,26 @@ They live in the experiment layer (not in ``train``/``eval``) because the compos
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from dataclasses import dataclass
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from dronesearch.agents.baselines import BaselineName
+from dronesearch.envs.config import WorldConfig
+
+
+@dataclass(frozen=True)
+class MergeAs:
+    """Field metadata: this mapping holds a partial ``model`` section.
+
+    A config's ``base:`` and a sweep's overrides then merge it key by key, as they merge a
+    section (``experiment.config.merge_over``), instead of replacing it whole as they replace
+    a mapping that is data (``train.teammates``).
+    """
+
+    model: type[BaseModel]
+
 
 TeammateName = BaselineName
 """A fixed teammate is one of the baselines (``agents.baselines``)."""
@@ -43,7 +58,7 @@ class TrainConfig(BaseModel):
     ``eval.seed``, fresh layouts), played deterministically and stochastically."""
     tensorboard: bool = True
     """Write TensorBoard logs to ``RUN/tb`` (each drone's SB3 scalars and team scalars)."""
-    world: dict[str, Any] = Field(default_factory=dict)
+    world: Annotated[dict[str, Any], MergeAs(WorldConfig)] = Field(default_factory=dict)
     """World keys that differ while training only, merged over ``world`` (sections key by
     key); every evaluation plays ``world`` itself. E.g. ``{geofence_m: 1.6, reward:
     {geofence_penalty: 500}}``: a fence that charges a crash's penalty but keeps the drone

@@ -287,6 +287,22 @@ def test_train_world_changes_the_training_world_only():
     assert plain.training_world == plain.world
 
 
+def test_a_based_config_merges_its_train_world_over_its_bases(tmp_path):
+    # train.world is a partial world section: a config built on another changes one key of it
+    # and keeps the rest, as it does for world itself (it is not replaced whole).
+    (tmp_path / "base.yaml").write_text(
+        "train:\n  world:\n    geofence_m: 1.6\n    reward: {geofence_penalty: 500}\n"
+    )
+    (tmp_path / "child.yaml").write_text(
+        "base: base.yaml\ntrain:\n  world:\n    reward: {geofence_penalty: 50}\n"
+    )
+    trained = load_config(tmp_path / "child.yaml").training_world
+    assert trained.geofence_m == 1.6 and trained.reward.geofence_penalty == 50.0
+    shipped = load_config("configs/variants/fast_train_fence50.yaml")
+    assert shipped.training_world.geofence_m == 1.6
+    assert shipped.training_world.reward.geofence_penalty == 50.0
+
+
 @pytest.mark.parametrize(
     ("override", "fragments"),
     [

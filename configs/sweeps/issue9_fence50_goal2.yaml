@@ -1,0 +1,21 @@
+# Issue 9, goal 2 with the labelled variant configs/variants/fast_train_fence50.yaml (a fence
+# with a penalty of 50 in training only, evaluated in the paper's world): every team size 2-6
+# with 3 targets and every target count 2-6 with 3 drones, three seeds, as
+# configs/sweeps/fig7_team_size.yaml and fig8_targets.yaml do for fast.yaml. The 3 x 3 point
+# and the 2- and 5-drone trials run by issue9_train_fence_penalty.yaml (the same config and
+# seeds) are not rerun; the grid is a cross, so run it with --only.
+# Expected runtime on 2 cores (--workers 2): 5-6 minutes per trial of 2 or 3 drones, 9-10 for
+# 4-6 drones, two side by side: about 80 minutes for the 21 new trials.
+#   dronesearch sweep configs/sweeps/issue9_fence50_goal2.yaml --workers 2 \
+#     --only 'n_drones=2__n_targets=3__seed=[02]' --only 'n_drones=[46]__n_targets=3__*' \
+#     --only 'n_drones=5__n_targets=3__seed=[01]' --only 'n_drones=3__n_targets=[2456]__*'
+name: issue9_fence50_goal2
+description: "goal 2's grid with the fence-in-training variant, fence penalty 50"
+base: ../variants/fast_train_fence50.yaml
+grid:
+  world.n_drones: [2, 3, 4, 5, 6]
+  world.n_targets: [2, 3, 4, 5, 6]
+seeds: [0, 1, 2]
+eval:
+  episodes: 500
+  policies: [learned, sweep]
