@@ -22,10 +22,7 @@ allowed (and the nearest valid key for a misspelt one).
 from __future__ import annotations
 
 import argparse
-import difflib
-import math
 import os
-import typing
 from pathlib import Path
 from typing import Any
 
@@ -36,7 +33,13 @@ from dronesearch.agents.config import BaselinesConfig, LearnerConfig
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.observation import observation_layout
 from dronesearch.experiment.errors import ConfigError
-from dronesearch.experiment.sections import EvalConfig, MergeAs, TrainConfig
+from dronesearch.experiment.schema import (
+    booleans_as_numbers,
+    describe_error,
+    non_finite,
+    section_model,
+)
+from dronesearch.experiment.sections import EvalConfig, TrainConfig
 
 
 class ExperimentConfig(BaseModel):
@@ -223,24 +226,12 @@ def merge_over(
     model = ExperimentConfig if model is None else model
     out = dict(base)
     for key, value in changes.items():
-        sub = _section_model(model, str(key))
+        sub = section_model(model, str(key))
         if sub is not None and isinstance(value, dict) and isinstance(out.get(key), dict):
             out[key] = merge_over(out[key], value, sub)
         else:
             out[key] = value
     return out
-
-
-def _section_model(model: type[BaseModel], key: str) -> type[BaseModel] | None:
-    """The section model of field ``key`` of ``model`` (None: not a field, or not a section)."""
-    field = model.model_fields.get(key)
-    if field is None:
-        return None
-    merge_as = next((m.model for m in field.metadata if isinstance(m, MergeAs)), None)
-    if merge_as is not None:
-        return merge_as
-    args = typing.get_args(field.annotation) or (field.annotation,)
-    return next((a for a in args if isinstance(a, type) and issubclass(a, BaseModel)), None)
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):
@@ -292,45 +283,13 @@ def validate_config(data: dict[str, Any], source: str = "config") -> ExperimentC
     try:
         cfg = ExperimentConfig.model_validate(data)
     except ValidationError as exc:
-        lines = [_describe(err) for err in exc.errors()]
+        lines = [describe_error(e, ExperimentConfig, top_keys=[BASE_KEY]) for e in exc.errors()]
         raise ConfigError(f"{source}: invalid config\n  " + "\n  ".join(lines)) from None
-    lines = _booleans_as_numbers(data, ExperimentConfig) + _non_finite(cfg.to_dict())
+    lines = booleans_as_numbers(data, ExperimentConfig) + non_finite(cfg.to_dict())
     lines += _training_world_problems(cfg)
     if lines:
         raise ConfigError(f"{source}: invalid config\n  " + "\n  ".join(lines))
     return cfg
-
-
-def _booleans_as_numbers(data: Any, model: type[BaseModel], prefix: str = "") -> list[str]:
-    """Key paths where YAML gave ``true``/``false`` for a number.
-
-    Pydantic's lax mode would read ``n_drones: true`` as 1 drone.
-    """
-    if not isinstance(data, dict):
-        return []
-    out: list[str] = []
-    for key, value in data.items():
-        field = model.model_fields.get(str(key))
-        if field is None:
-            continue
-        args = typing.get_args(field.annotation) or (field.annotation,)
-        sub = next((a for a in args if isinstance(a, type) and issubclass(a, BaseModel)), None)
-        if sub is not None:
-            out += _booleans_as_numbers(value, sub, f"{prefix}{key}.")
-        elif isinstance(value, bool) and bool not in args and ({int, float} & set(args)):
-            out.append(f"{prefix}{key}: {value!r} is not allowed: a number is expected")
-    return out
-
-
-def _non_finite(data: Any, prefix: str = "") -> list[str]:
-    """Key paths of NaN or infinite numbers (every size, rate and budget must be finite)."""
-    if isinstance(data, dict):
-        return [line for k, v in data.items() for line in _non_finite(v, f"{prefix}{k}.")]
-    if isinstance(data, list):
-        return [line for i, v in enumerate(data) for line in _non_finite(v, f"{prefix}{i}.")]
-    if isinstance(data, float) and not math.isfinite(data):
-        return [f"{prefix.rstrip('.')}: {data!r} is not allowed: the value must be finite"]
-    return []
 
 
 def _training_world_data(cfg: ExperimentConfig) -> dict[str, Any]:
@@ -346,7 +305,7 @@ def _training_world_problems(cfg: ExperimentConfig) -> list[str]:
     try:
         trained = WorldConfig.model_validate(data)
     except ValidationError as exc:
-        return [_describe(err, ("train", "world"), WorldConfig) for err in exc.errors()]
+        return [describe_error(e, WorldConfig, ("train", "world")) for e in exc.errors()]
     if trained.n_drones != cfg.world.n_drones or (
         observation_layout(trained) != observation_layout(cfg.world)
     ):
@@ -355,47 +314,6 @@ def _training_world_problems(cfg: ExperimentConfig) -> list[str]:
             "(observation.features and the grid they cover): the trained models play world"
         ]
     return []
-
-
-def _describe(err: Any, prefix: tuple[str, ...] = (), root: type[BaseModel] | None = None) -> str:
-    """One line for a pydantic error of section ``root`` at key path ``prefix``.
-
-    ``root`` is the whole config by default.
-    """
-    rel = [str(p) for p in err["loc"]]
-    loc = [*prefix, *rel]
-    path = ".".join(loc)
-    if err["type"] == "extra_forbidden":
-        allowed = _allowed_keys(rel[:-1], root) + ([BASE_KEY] if len(loc) == 1 else [])
-        close = difflib.get_close_matches(loc[-1], allowed, n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
-        return f"{path}: unknown key{hint} (allowed: {', '.join(sorted(allowed))})"
-    value = err.get("input")
-    msg = err["msg"]
-    if err["type"] == "value_error":
-        msg = msg.removeprefix("Value error, ")
-    if isinstance(value, dict) or not loc:  # a rule across several keys of a section
-        return f"{path or '(top level)'}: {msg}"
-    return f"{path}: {value!r} is not allowed: {msg}"
-
-
-def _allowed_keys(loc: list[str], root: type[BaseModel] | None = None) -> list[str]:
-    """Field names of the section at ``loc`` under ``root``, for "did you mean" hints.
-
-    ``root`` is the whole config by default.
-    """
-    model: type[BaseModel] = ExperimentConfig if root is None else root
-    for part in loc:
-        if part.isdigit():  # an item of a list of sections (world.failures.scheduled.0)
-            continue
-        field = model.model_fields.get(part)
-        ann = getattr(field, "annotation", None) if field else None
-        if typing.get_origin(ann) is list:
-            ann = typing.get_args(ann)[0]
-        if not (isinstance(ann, type) and issubclass(ann, BaseModel)):
-            return []
-        model = ann
-    return list(model.model_fields)
 
 
 def as_resolved(data: dict[str, Any]) -> dict[str, Any]:

@@ -6,26 +6,13 @@ They live in the experiment layer (not in ``train``/``eval``) because the compos
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from dronesearch.agents.baselines import BaselineName
 from dronesearch.envs.config import WorldConfig
-
-
-@dataclass(frozen=True)
-class MergeAs:
-    """Field metadata: this mapping holds a partial ``model`` section.
-
-    A config's ``base:`` and a sweep's overrides then merge it key by key, as they merge a
-    section (``experiment.config.merge_over``), instead of replacing it whole as they replace
-    a mapping that is data (``train.teammates``).
-    """
-
-    model: type[BaseModel]
-
+from dronesearch.experiment.schema import MergeAs
 
 TeammateName = BaselineName
 """A fixed teammate is one of the baselines (``agents.baselines``)."""

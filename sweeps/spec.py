@@ -22,7 +22,6 @@ before anything runs, as a ``ConfigError`` naming the key path.
 from __future__ import annotations
 
 import copy
-import difflib
 import itertools
 import json
 import re
@@ -47,6 +46,7 @@ from dronesearch.experiment.config import (
     validate_config,
 )
 from dronesearch.experiment.errors import ConfigError
+from dronesearch.experiment.schema import describe_error
 from dronesearch.experiment.sections import PolicyName
 
 _KEY = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*$")
@@ -176,7 +176,7 @@ def load_sweep(path: str | Path) -> Sweep:
     try:
         spec = SweepSpec.model_validate(raw)
     except ValidationError as exc:
-        lines = [_describe(err) for err in exc.errors()]
+        lines = [describe_error(err, SweepSpec) for err in exc.errors()]
         raise ConfigError(f"{path}: invalid sweep file\n  " + "\n  ".join(lines)) from None
     return Sweep(spec=spec, path=path, text=path.read_text(), trials=expand(spec, path))
 
@@ -261,18 +261,3 @@ def _format(key: str, value: Any) -> str:
     else:
         text = str(value)
     return re.sub(r"[^A-Za-z0-9_.+,:-]", "-", text) or "-"
-
-
-def _describe(err: Any) -> str:
-    loc = [str(p) for p in err["loc"]]
-    path = ".".join(loc) or "(top level)"
-    if err["type"] == "extra_forbidden":
-        model: type[BaseModel] = SweepEval if loc[:1] == ["eval"] else SweepSpec
-        allowed = list(model.model_fields)
-        close = difflib.get_close_matches(loc[-1], allowed, n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
-        return f"{path}: unknown key{hint} (allowed: {', '.join(allowed)})"
-    msg = str(err["msg"]).removeprefix("Value error, ")
-    if err["type"] in ("value_error", "missing") or isinstance(err.get("input"), dict):
-        return f"{path}: {msg}"
-    return f"{path}: {err.get('input')!r} is not allowed: {msg}"

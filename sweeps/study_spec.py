@@ -41,7 +41,8 @@ from dronesearch.experiment.config import (
     validate_config,
 )
 from dronesearch.experiment.errors import ConfigError
-from dronesearch.sweeps.spec import _KEY, Seeds, _describe, _set_path, resolve_base
+from dronesearch.experiment.schema import describe_error
+from dronesearch.sweeps.spec import _KEY, Seeds, _set_path, resolve_base
 
 
 class _Strict(BaseModel):
@@ -271,7 +272,7 @@ def _explain(err: Any) -> str:
         close = difflib.get_close_matches(loc[-1], allowed, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         return f"{path}: unknown key{hint} (allowed: {', '.join(allowed)})"
-    return _describe({**err, "loc": tuple(loc)})
+    return describe_error({**err, "loc": tuple(loc)}, StudySpec)
 
 
 def _tag_of(err: Any) -> Any:
