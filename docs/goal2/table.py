@@ -7,11 +7,15 @@ on the same episodes, learned / sweep, and the training times. Several sources o
 are merged (a seed found twice counts once). A grid point can be taken from another sweep
 that trained the same config and seeds (the 3 x 3 point is fast.yaml itself) with --extra
 VALUE=SWEEP_DIR: its trials join those of VALUE (a sweep that has KEY in its grid gives its
-VALUE trials only); --where KEY=VALUE keeps only the extra sweeps' trials with that grid
-value (repeatable). Failed trials are left out; the seeds column says how many each row has.
+VALUE trials only). --where KEY=VALUE keeps only the trials with that grid value, of every
+source (repeatable; a source without KEY passes): a sweep shaped as a cross of two keys
+gives one table per key. Failed trials are left out; the seeds column says how many each
+row has.
 
     python docs/goal2/table.py runs/sweeps/fig8_targets world.n_targets \
         --extra 3=runs/sweeps/issue9_entropy_decay --seeds 0 1 2
+    python docs/goal2/table.py runs/sweeps/issue9_fence50_goal2 world.n_drones \
+        --where world.n_targets=3
 """
 
 from __future__ import annotations
@@ -70,13 +74,15 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     args = parser.parse_args()
     args.seeds = set(args.seeds)
+    where = [(k, json.loads(v)) for k, v in (w.split("=", 1) for w in args.where)]
     points: dict[Any, list[dict[str, Any]]] = {}
     for sweep in args.sweeps:
         for t in trials(sweep):
+            if not all(t.get(k, v) == v for k, v in where):
+                continue
             rows = points.setdefault(t[args.key], [])
             if t["seed"] in args.seeds and t["seed"] not in {r["seed"] for r in rows}:
                 rows.append(t)
-    where = [(k, json.loads(v)) for k, v in (w.split("=", 1) for w in args.where)]
     for extra in args.extra:
         text, folder = extra.split("=", 1)
         value = json.loads(text)  # "3" -> 3, "0.5" -> 0.5
