@@ -311,6 +311,7 @@ def test_a_based_config_merges_its_train_world_over_its_bases(tmp_path):
         ("train.world.reward.geofence_penalty=5", ["train.world", "needs a geofence"]),
         ("train.world.n_drones=2", ["train.world must keep world's team"]),
         ("train.world.observation.features=[paper, time]", ["observation layout"]),
+        ("train.world.n_targets=true", ["train.world.n_targets", "a number is expected"]),
     ],
 )
 def test_a_bad_train_world_names_its_key_path(override, fragments):
