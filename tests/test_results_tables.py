@@ -1,0 +1,40 @@
+"""The goal-2 tables of docs/REPRODUCTION.md are what their command prints from the
+committed summaries (``docs/goal2/table.py``): a row edited by hand, or a summary changed
+without its table, fails here."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+TABLE = ROOT / "docs" / "goal2" / "table.py"
+STAGNATION_200 = [
+    "--extra",
+    "3=docs/issue9_tail/issue9_stagnation_steps.csv",
+    "--where",
+    "world.observation.stagnation_steps=200",
+]
+COMMANDS = {
+    "fast.yaml, team size": [
+        "docs/goal2/fast/fig7_team_size.csv",
+        "world.n_drones",
+        *STAGNATION_200,
+    ],
+    "fast.yaml, targets": ["docs/goal2/fast/fig8_targets.csv", "world.n_targets", *STAGNATION_200],
+}
+
+
+@pytest.mark.parametrize("args", COMMANDS.values(), ids=list(COMMANDS))
+def test_a_goal2_table_in_the_docs_is_what_its_command_prints(args: list[str]) -> None:
+    out = subprocess.run(
+        [sys.executable, str(TABLE), *args], cwd=ROOT, capture_output=True, text=True, check=True
+    ).stdout
+    rows = out.splitlines()[2:]  # below the header and its rule
+    assert len(rows) == 5, out
+    doc = (ROOT / "docs" / "REPRODUCTION.md").read_text()
+    for line in rows:
+        assert line in doc, f"not in docs/REPRODUCTION.md: {line}"
