@@ -156,6 +156,31 @@ def _version(dist: str) -> str | None:
         return None
 
 
+def cpu_name() -> str | None:
+    """The CPU's model name (``/proc/cpuinfo``; else ``platform.processor()``, else None)."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or None
+
+
+def torch_cpu_capability() -> str | None:
+    """The vector instruction set torch's kernels use here (``AVX2``, ``AVX512``, ...).
+
+    Two machines with different ones run different kernels, whose float results differ in
+    the last bits; a training run, chaotic over millions of updates, then differs too.
+    """
+    try:
+        import torch  # the run has it loaded already; the experiment layer does not need it
+
+        return str(torch.backends.cpu.get_cpu_capability())
+    except (ImportError, AttributeError):
+        return None
+
+
 def write_meta(run_dir: Path, cfg: ExperimentConfig) -> dict[str, Any]:
     """Provenance of the run: what code and libraries produced it, and when."""
     rev, dirty = git_revision()
@@ -171,6 +196,8 @@ def write_meta(run_dir: Path, cfg: ExperimentConfig) -> dict[str, Any]:
         "gymnasium": _version("gymnasium"),
         "numpy": _version("numpy"),
         "platform": f"{platform.system()}-{platform.machine()}",
+        "cpu": cpu_name(),
+        "torch_cpu_capability": torch_cpu_capability(),
         "started_utc": utc_now(),
         "resumed_utc": [],
     }

@@ -58,6 +58,8 @@ def test_train_writes_the_run_folder(
     meta = json.loads((run / "meta.json").read_text())
     assert meta["seed"] == 3 and meta["version"] and meta["stable_baselines3"]
     assert meta["git_revision"] is None or len(meta["git_revision"]) == 40
+    assert isinstance(meta["torch_cpu_capability"], str) and meta["torch_cpu_capability"]
+    assert "cpu" in meta  # the model name where the system tells it (None otherwise)
 
     records = read_metrics(run)
     assert records and [r["episode"] for r in records] == list(range(len(records)))
