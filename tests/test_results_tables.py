@@ -25,6 +25,21 @@ COMMANDS = {
         *STAGNATION_200,
     ],
     "fast.yaml, targets": ["docs/goal2/fast/fig8_targets.csv", "world.n_targets", *STAGNATION_200],
+    "fence in training (penalty 50), team size": [
+        "docs/goal2/crash_lock/fence50_goal2.csv",
+        "docs/goal2/crash_lock/train_fence_penalty.csv",
+        "world.n_drones",
+        "--where",
+        "world.n_targets=3",
+    ],
+    "fence in training (penalty 50), targets": [
+        "docs/goal2/crash_lock/fence50_goal2.csv",
+        "world.n_targets",
+        "--where",
+        "world.n_drones=3",
+        "--extra",
+        "3=docs/goal2/crash_lock/train_fence_penalty.csv",
+    ],
 }
 
 
