@@ -4,6 +4,9 @@
 # of configs/sweeps/issue9_stagnation_steps.yaml --only 'stagnation_steps=200__*';
 # `--only 'sharing=shared*'` runs the shared arm alone. sharing_centre_probe.yaml is the same
 # comparison with the fast config of 2026-12-15.
+# Result (docs/REPRODUCTION.md "Beyond the paper: independent learners against parameter
+# sharing"; docs/sharing/fast/summary.csv): shared 2640.7 +- 0.7 greedy over seeds 0-2
+# (2640.5, 2640.0, 2641.5; 193 steps to find all), independent 2655.7 +- 5.8 (135 steps).
 # Expected runtime on 2 cores (--workers 2): 6 trials of about 5 minutes on the machine of
 # docs/REPRODUCTION.md's tables (about 15 minutes on a 3x slower one), 15-45 minutes in all.
 #   dronesearch sweep configs/sweeps/sharing.yaml --workers 2
