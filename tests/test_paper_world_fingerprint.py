@@ -7,13 +7,21 @@ same positions, found flags, estimates, rewards, observations and episode statis
 sha256 over a few hundred random-action steps of a few seeds and configs, in the batched
 core and in the PettingZoo env.
 
-To re-record (only if the paper's world is meant to change):
+The world's float32 trigonometry is numpy's, whose SIMD kernels round differently on CPUs of
+different x86-64 levels (AVX-512, AVX2, SSE4.2), so the same code and seed give other bits
+there. Hence one recorded set per level, each from that same commit: the AVX-512 set on the
+machines the project ran on until 2026-12-18, the AVX2 set on an AMD EPYC (X86_V3), the
+SSE4.2 set there with ``NPY_DISABLE_CPU_FEATURES=X86_V3``. A fingerprint must be one of
+them; off x86-64 nothing is recorded and the tests skip.
+
+To re-record (only if the paper's world is meant to change, or for another CPU level):
 ``python -c "from tests.test_paper_world_fingerprint import main; main()"``.
 """
 
 from __future__ import annotations
 
 import hashlib
+import platform
 from typing import Any
 
 import numpy as np
@@ -56,13 +64,37 @@ CORE_CASES: dict[str, dict] = {
     },
 }
 
-RECORDED_CORE = {
-    "paper_b1": "cf1e9237615c08353d0df23070a6204b60179a23003147fd06a353d2622f3a48",
-    "paper_b8_short": "a99be038751577af2b5b8f205a52b214f1b434529d7dd8d5ed2e58d34a854155",
-    "all_features_random_start": "8b810360777b44d828880223f3cc07546979eb268dc7a61150e37283d9f35484",
-    "edge_wide_camera": "0e6d7de8cf7b26ec67882b2595d8cc8fa3d03c7e4c11965cd97684dfbabab5df",
+RECORDED_CORE: dict[str, dict[str, str]] = {
+    "AVX-512": {
+        "paper_b1": "cf1e9237615c08353d0df23070a6204b60179a23003147fd06a353d2622f3a48",
+        "paper_b8_short": "a99be038751577af2b5b8f205a52b214f1b434529d7dd8d5ed2e58d34a854155",
+        "all_features_random_start": "8b810360777b44d828880223f3cc07546979eb268dc7a61150e37283d9f35484",  # noqa: E501
+        "edge_wide_camera": "0e6d7de8cf7b26ec67882b2595d8cc8fa3d03c7e4c11965cd97684dfbabab5df",
+    },
+    "AVX2 (X86_V3)": {
+        "paper_b1": "b5e19256db9de939c8883fc738dec53c6476ac434c5089bb5bbe26d7e08e2487",
+        "paper_b8_short": "ef63e467ef85b58a6f0eb24dd7d890a865951bffd425c9a3fa47ca0dfdfee433",
+        "all_features_random_start": "13de03d09d564828fde7ad5bddb853a712093bca432dd31067a97d612313ca67",  # noqa: E501
+        "edge_wide_camera": "23b07b91f2c3f131264e7ed8e5c693ab3d9f21ae2ab1e377b9c425a31a8b00c1",
+    },
+    "SSE4.2 (X86_V2)": {
+        "paper_b1": "8a2c8fc4c212bbf6e0c232e800b312542be7d0279f3d9a38edb59784fc383786",
+        "paper_b8_short": "6727ba0e613178d05f104d343f9f612e4755a1dca0a7e45d2976ca4d00ef33c3",
+        "all_features_random_start": "4f047fbfe906de031bdbfc0d32db1dbda6e6ceae35b32c882a8c83ac0ab62678",  # noqa: E501
+        "edge_wide_camera": "d9b7904624a734dc91a7681dc9d011dca1973e8b99b46859f544c902006a88d2",
+    },
 }
-RECORDED_PETTINGZOO = "ded5b0136e271da728f064a549af9d186d6841e9758ebaa22c87cfa7d4d400e3"
+"""sha256 of each core case, per CPU level of numpy's kernels."""
+RECORDED_PETTINGZOO: dict[str, str] = {
+    "AVX-512": "ded5b0136e271da728f064a549af9d186d6841e9758ebaa22c87cfa7d4d400e3",
+    "AVX2 (X86_V3)": "1ea3524495bcf329138208f8924dea15d52373e1c6e280fdeedf7ff0c26f1ca3",
+    "SSE4.2 (X86_V2)": "fe4a5647ecf390d2c9e0b6d313b79b0931ddba49647be924b84daff33ee2befc",
+}
+"""sha256 of the PettingZoo env's run, per CPU level of numpy's kernels."""
+pytestmark = pytest.mark.skipif(
+    platform.machine().lower() not in ("x86_64", "amd64"),
+    reason="fingerprints are recorded for x86-64 CPUs only (numpy's kernels round per CPU)",
+)
 
 
 def _feed(h: Any, *arrays: object) -> None:
@@ -123,13 +155,29 @@ def fingerprint_pettingzoo() -> str:
     return h.hexdigest()
 
 
+def _cpu_levels() -> str:
+    """The x86-64 levels numpy's kernels can use here, for a failure message."""
+    from numpy._core._multiarray_umath import __cpu_features__
+
+    return ", ".join(k for k, on in __cpu_features__.items() if on and k.startswith("X86_"))
+
+
 @pytest.mark.parametrize("case", sorted(CORE_CASES))
 def test_default_world_core_matches_pre_issue13_fingerprint(case):
-    assert fingerprint_core(case) == RECORDED_CORE[case]
+    got = fingerprint_core(case)
+    recorded = {level: cases[case] for level, cases in RECORDED_CORE.items()}
+    assert got in recorded.values(), (
+        f"{case}: {got} is none of the recorded fingerprints {recorded}; numpy here: "
+        f"{_cpu_levels()}. If the code did not change the world, this CPU level is new: record "
+        "its set from commit 92fca19 (module docstring)."
+    )
 
 
 def test_default_world_pettingzoo_matches_pre_issue13_fingerprint():
-    assert fingerprint_pettingzoo() == RECORDED_PETTINGZOO
+    got = fingerprint_pettingzoo()
+    assert got in RECORDED_PETTINGZOO.values(), (
+        f"{got} is none of {RECORDED_PETTINGZOO}; numpy here: {_cpu_levels()}"
+    )
 
 
 def main() -> None:
