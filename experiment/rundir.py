@@ -181,6 +181,21 @@ def torch_cpu_capability() -> str | None:
         return None
 
 
+def numpy_cpu_level() -> str | None:
+    """The highest x86-64 level numpy's SIMD kernels use here (``X86_V4`` is AVX-512).
+
+    The world's float32 trigonometry rounds differently per level, so a seed's world differs
+    in the last bits between machines of different levels (``tests/test_paper_world_fingerprint``).
+    None off x86-64.
+    """
+    try:
+        from numpy._core._multiarray_umath import __cpu_features__
+    except ImportError:
+        return None
+    levels = [k for k, on in __cpu_features__.items() if on and k.startswith("X86_V")]
+    return max(levels) if levels else None
+
+
 def write_meta(run_dir: Path, cfg: ExperimentConfig) -> dict[str, Any]:
     """Provenance of the run: what code and libraries produced it, and when."""
     rev, dirty = git_revision()
@@ -198,6 +213,7 @@ def write_meta(run_dir: Path, cfg: ExperimentConfig) -> dict[str, Any]:
         "platform": f"{platform.system()}-{platform.machine()}",
         "cpu": cpu_name(),
         "torch_cpu_capability": torch_cpu_capability(),
+        "numpy_cpu_level": numpy_cpu_level(),
         "started_utc": utc_now(),
         "resumed_utc": [],
     }
