@@ -9,10 +9,11 @@ core and in the PettingZoo env.
 
 The world's float32 trigonometry is numpy's, whose SIMD kernels round differently on CPUs of
 different x86-64 levels (AVX-512, AVX2, SSE4.2), so the same code and seed give other bits
-there. Hence one recorded set per level, each from that same commit: the AVX-512 set on the
-machines the project ran on until 2026-12-18, the AVX2 set on an AMD EPYC (X86_V3), the
-SSE4.2 set there with ``NPY_DISABLE_CPU_FEATURES=X86_V3``. A fingerprint must be one of
-them; off x86-64 nothing is recorded and the tests skip.
+there. Hence one recorded set per level, each from that same commit: the first on the
+machines the project ran on until 2026-12-18 (labelled AVX-512: it is neither of the other
+two, the only level above them), the AVX2 set on an AMD EPYC (X86_V3), the SSE4.2 set
+there with ``NPY_DISABLE_CPU_FEATURES=X86_V3``. A fingerprint must be one of them; off
+x86-64 nothing is recorded and the tests skip.
 
 To re-record (only if the paper's world is meant to change, or for another CPU level):
 ``python -c "from tests.test_paper_world_fingerprint import main; main()"``.
