@@ -77,14 +77,21 @@ def allowed_keys(loc: Sequence[str], root: type[BaseModel]) -> list[str]:
     for part in loc:
         if part.isdigit():  # an item of a list of sections (world.failures.scheduled.0)
             continue
-        field = model.model_fields.get(part)
-        ann = getattr(field, "annotation", None) if field else None
-        if typing.get_origin(ann) is list:
-            ann = typing.get_args(ann)[0]
-        if not (isinstance(ann, type) and issubclass(ann, BaseModel)):
+        sub = section_model(model, part) or _list_item_model(model, part)
+        if sub is None:
             return []
-        model = ann
+        model = sub
     return list(model.model_fields)
+
+
+def _list_item_model(model: type[BaseModel], key: str) -> type[BaseModel] | None:
+    """The section model of the items of field ``key`` if it is a list of sections."""
+    field = model.model_fields.get(key)
+    ann = field.annotation if field else None
+    if typing.get_origin(ann) is not list:
+        return None
+    item = typing.get_args(ann)[0]
+    return item if isinstance(item, type) and issubclass(item, BaseModel) else None
 
 
 def booleans_as_numbers(data: Any, model: type[BaseModel], prefix: str = "") -> list[str]:

@@ -31,6 +31,7 @@ import pytest
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import N_ACTIONS, BatchedSearchWorld
 from dronesearch.envs.drone_search_v0 import parallel_env
+from dronesearch.experiment.rundir import numpy_cpu_level
 
 STEPS = 300
 PAPER_KEYS = (
@@ -156,20 +157,13 @@ def fingerprint_pettingzoo() -> str:
     return h.hexdigest()
 
 
-def _cpu_levels() -> str:
-    """The x86-64 levels numpy's kernels can use here, for a failure message."""
-    from numpy._core._multiarray_umath import __cpu_features__
-
-    return ", ".join(k for k, on in __cpu_features__.items() if on and k.startswith("X86_"))
-
-
 @pytest.mark.parametrize("case", sorted(CORE_CASES))
 def test_default_world_core_matches_pre_issue13_fingerprint(case):
     got = fingerprint_core(case)
     recorded = {level: cases[case] for level, cases in RECORDED_CORE.items()}
     assert got in recorded.values(), (
         f"{case}: {got} is none of the recorded fingerprints {recorded}; numpy here: "
-        f"{_cpu_levels()}. If the code did not change the world, this CPU level is new: record "
+        f"{numpy_cpu_level()}. If the code did not change the world, this CPU level is new: record "
         "its set from commit 92fca19 (module docstring)."
     )
 
@@ -177,7 +171,7 @@ def test_default_world_core_matches_pre_issue13_fingerprint(case):
 def test_default_world_pettingzoo_matches_pre_issue13_fingerprint():
     got = fingerprint_pettingzoo()
     assert got in RECORDED_PETTINGZOO.values(), (
-        f"{got} is none of {RECORDED_PETTINGZOO}; numpy here: {_cpu_levels()}"
+        f"{got} is none of {RECORDED_PETTINGZOO}; numpy here: {numpy_cpu_level()}"
     )
 
 
