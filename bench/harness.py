@@ -33,6 +33,8 @@ class BenchOptions:
     """Numbers of parallel worlds B to measure."""
     seed: int = 0
     """Seed of the worlds and of the pre-drawn actions."""
+    threads: tuple[int, ...] = (1,)
+    """Torch thread counts to time the learners at (``--suite train``; the world is numpy)."""
 
 
 def best_rate(

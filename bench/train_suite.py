@@ -22,7 +22,10 @@ and, for 5 drones, ``slowdown_vs_3`` how many times longer a world-step takes th
 drones (issue 9 asks for at most 1.3). Each figure is the best of ``--repeat`` timings of at
 least ``--seconds`` (x4: one update is a coarse unit) after a warm-up, all six timers of a B
 taking turns, so that a change of machine load hits them alike; other processes on the
-machine lower the figures.
+machine lower the figures, and more so with ``--threads 2`` on 2 cores (torch's threads
+spin-wait for each other: a busy core stalls both). ``--threads 1,2`` times every row at each
+torch thread count (``train.torch_threads``; a ``threads`` column). On 2 cores 2 threads
+speed up the update's large products; two runs side by side want 1 thread each.
 ``--quick`` (one short timing at B = 1, 4) is a smoke test of the suite.
 """
 
@@ -129,8 +132,23 @@ def best_rates(timers: list[Timer], opts: BenchOptions) -> list[float]:
 
 
 def run(opts: BenchOptions) -> list[dict[str, Any]]:
-    """The ``train`` suite: batched, per-model and SB3 reference, 3 and 5 drones, each B."""
-    torch.set_num_threads(1)
+    """The ``train`` suite at each of ``opts.threads`` torch threads (put back after).
+
+    Batched, per-model and SB3 reference, 3 and 5 drones, each B.
+    """
+    before = torch.get_num_threads()
+    try:
+        rows: list[dict[str, Any]] = []
+        for threads in opts.threads:
+            torch.set_num_threads(threads)
+            rows += [{**row, "threads": threads} for row in _rows(opts)]
+        return rows
+    finally:
+        torch.set_num_threads(before)
+
+
+def _rows(opts: BenchOptions) -> list[dict[str, Any]]:
+    """The suite's rows at the current torch thread count."""
     worlds = TRAIN_WORLDS if opts.worlds == DEFAULT_WORLDS else opts.worlds
     learner = bench_learner()
     per_model = learner.model_copy(update={"batched_team": False})

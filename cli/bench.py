@@ -47,6 +47,12 @@ def main(argv: list[str] | None = None, prog: str = "dronesearch bench") -> int:
     )
     parser.add_argument("--seed", type=seed_int, default=0)
     parser.add_argument(
+        "--threads",
+        default="1",
+        help="--suite train: comma-separated torch thread counts, each timed in turn "
+        "(train.torch_threads; default: %(default)s)",
+    )
+    parser.add_argument(
         "--quick", action="store_true", help="one short timing per figure at B = 1, 4 (smoke test)"
     )
     args = parser.parse_args(argv)
@@ -58,9 +64,12 @@ def main(argv: list[str] | None = None, prog: str = "dronesearch bench") -> int:
         raise UserError(f"every --worlds entry must be in [1, {MAX_BENCH_WORLDS}]")
     if args.seconds <= 0 or args.repeat < 1 or min(worlds) < 1:
         raise UserError("--seconds must be > 0, --repeat >= 1 and every --worlds entry >= 1")
-    opts = BenchOptions(seconds=args.seconds, repeat=args.repeat, worlds=worlds, seed=args.seed)
+    threads = _threads(args.threads)
+    opts = BenchOptions(
+        seconds=args.seconds, repeat=args.repeat, worlds=worlds, seed=args.seed, threads=threads
+    )
     if args.quick:
-        opts = BenchOptions(seconds=0.02, repeat=1, worlds=(1, 4), seed=args.seed)
+        opts = BenchOptions(seconds=0.02, repeat=1, worlds=(1, 4), seed=args.seed, threads=threads)
     rows = SUITES[args.suite](opts)
     info = machine()
     if args.json:
@@ -73,3 +82,14 @@ def main(argv: list[str] | None = None, prog: str = "dronesearch bench") -> int:
             f"load average {info['load_avg_1_5_15']} (other processes lower the figures)"
         )
     return 0
+
+
+def _threads(text: str) -> tuple[int, ...]:
+    """``--threads``: comma-separated thread counts, each in [1, 256] (train.torch_threads)."""
+    try:
+        threads = tuple(int(t) for t in text.split(","))
+    except ValueError:
+        raise UserError(f"--threads must be comma-separated integers, got {text!r}") from None
+    if not all(1 <= t <= 256 for t in threads):
+        raise UserError(f"every --threads entry must be in [1, 256], got {text!r}")
+    return threads

@@ -40,8 +40,8 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
         "--cpus-per-trial",
         type=bounded_float(0.01, 1024.0),
         default=1.0,
-        help="CPUs each trial reserves, and its cap on BLAS/OpenMP threads (default: 1; "
-        "torch's own threads come from the config's train.torch_threads)",
+        help="CPUs each trial reserves, and its cap on BLAS/OpenMP threads and on its "
+        "train.torch_threads (default: 1; the trial's config.yaml records the count it ran with)",
     )
     parser.add_argument(
         "--out",

@@ -42,6 +42,9 @@ class Backend(Protocol):
     """Runs ``fn`` over tasks, yielding each task with its result (or the worker's error)."""
 
     name: str
+    threads: int | None
+    """Threads each trial may use (its CPU reservation); None: the whole process's (in-process
+    trials). A trial's ``train.torch_threads`` is capped at it (``cap_torch_threads``)."""
 
     def run(
         self, fn: Callable[[T], dict[str, Any]], tasks: Sequence[T]
@@ -53,6 +56,22 @@ class Backend(Protocol):
 def thread_env(threads: int) -> dict[str, str]:
     """Environment variables that cap the native thread pools of numpy and torch."""
     return dict.fromkeys(_THREAD_VARS, str(threads))
+
+
+def cap_torch_threads(config: dict[str, Any], threads: int | None) -> dict[str, Any]:
+    """``config`` (a resolved experiment config as a dict) with ``train.torch_threads`` capped.
+
+    Why: torch spin-waits for its threads, so two trials of 2 threads each on 2 cores run
+    about 9x slower than two of 1 thread each (measured: ``docs/LOCKSTEP.md``, "Threads").
+    A trial gets at most the threads its CPU reservation allows; the cap is written into the
+    trial's own config, so the trial's ``config.yaml`` says how it ran and repeats it (the
+    thread count changes an update's last bits: a 1-thread trial of a 2-thread config is
+    another run than ``dronesearch train`` of that config).
+    """
+    train = config.get("train") or {}
+    if threads is None or train.get("torch_threads", 1) <= threads:
+        return config
+    return {**config, "train": {**train, "torch_threads": threads}}
 
 
 def limit_threads(threads: int) -> None:
@@ -92,6 +111,7 @@ class SerialBackend:
     """Trials one after another in this process: for tests and for debugging with pdb."""
 
     name = "serial"
+    threads: int | None = None
 
     def run(
         self, fn: Callable[[T], dict[str, Any]], tasks: Sequence[T]
@@ -110,7 +130,7 @@ class LocalBackend:
         if workers is not None and workers < 1:
             raise UserError(f"--workers must be at least 1, got {workers}")
         self.workers = workers or max(1, default_workers() // threads)
-        self.threads = threads
+        self.threads: int | None = threads
 
     def run(
         self, fn: Callable[[T], dict[str, Any]], tasks: Sequence[T]
@@ -122,7 +142,7 @@ class LocalBackend:
             max_workers=min(self.workers, len(tasks)),
             mp_context=multiprocessing.get_context("spawn"),
             initializer=limit_threads,
-            initargs=(self.threads,),
+            initargs=(self.threads or 1,),
         )
         pending: dict[Future[dict[str, Any]], T] = {}
         try:
@@ -164,6 +184,7 @@ class RayBackend:
         self.address = address
         self.cpus_per_trial = cpus_per_trial
         self.workers = workers
+        self.threads: int | None = max(1, int(cpus_per_trial))
 
     def run(
         self, fn: Callable[[T], dict[str, Any]], tasks: Sequence[T]
@@ -173,7 +194,7 @@ class RayBackend:
 
         if not tasks:
             return
-        threads = max(1, int(self.cpus_per_trial))
+        threads = self.threads or 1
         started = not ray.is_initialized()
         if started:
             # A local instance gets --workers CPUs (default: all cores); a cluster has its own.

@@ -42,6 +42,7 @@ from dronesearch.experiment.config import (
 )
 from dronesearch.experiment.errors import ConfigError
 from dronesearch.experiment.schema import describe_error
+from dronesearch.sweeps.backends import cap_torch_threads
 from dronesearch.sweeps.spec import _KEY, Seeds, _set_path, resolve_base
 
 
@@ -246,15 +247,26 @@ def extremes(dist: FloatDist | IntDist | CategoricalDist) -> list[Any]:
 
 
 def trial_config(
-    study: Study, params: dict[str, Any], seed: int, source: str = "trial"
+    study: Study,
+    params: dict[str, Any],
+    seed: int,
+    source: str = "trial",
+    threads: int | None = None,
 ) -> ExperimentConfig:
-    """The full experiment config of one point of the space and one seed, validated."""
+    """The full experiment config of one point of the space and one seed, validated.
+
+    ``threads``: the trial's CPU reservation, the cap on its ``train.torch_threads``
+    (``backends.cap_torch_threads``).
+    """
     data = copy.deepcopy(study.base_data)
     for key, value in params.items():
         _set_path(data, key, value, source)
     data["seed"] = seed
     data["name"] = study.spec.name
-    return validate_config(data, source=source)
+    cfg = validate_config(data, source=source)
+    if threads is None or cfg.train.torch_threads <= threads:
+        return cfg
+    return validate_config(cap_torch_threads(cfg.to_dict(), threads), source=source)
 
 
 def _explain(err: Any) -> str:

@@ -36,7 +36,7 @@ from dronesearch.experiment import records, rundir
 from dronesearch.experiment.config import ExperimentConfig, as_resolved, diff_key_paths
 from dronesearch.experiment.errors import STOP_SIGNALS, TrainingInterruptedError, UserError
 from dronesearch.experiment.lock import folder_lock
-from dronesearch.sweeps.backends import Backend
+from dronesearch.sweeps.backends import Backend, cap_torch_threads
 from dronesearch.sweeps.layout import (
     ERROR_FILE,
     RESULT_FILE,
@@ -89,14 +89,18 @@ class SweepOutcome:
         return [k for k, r in self.results.items() if r.get("status") != "ok"]
 
 
-def tasks_for(sweep: Sweep, sweep_dir: Path) -> list[TrialTask]:
-    """One task per trial of ``sweep``, with its folder under ``sweep_dir/trials``."""
+def tasks_for(sweep: Sweep, sweep_dir: Path, threads: int | None = None) -> list[TrialTask]:
+    """One task per trial of ``sweep``, with its folder under ``sweep_dir/trials``.
+
+    ``threads``: the backend's threads per trial; each trial's ``train.torch_threads`` is
+    capped at it (``backends.cap_torch_threads``), in the config the trial records.
+    """
     evaluation = sweep.spec.eval.model_dump()
     return [
         TrialTask(
             trial_id=t.trial_id,
             trial_dir=sweep_dir.resolve() / TRIALS_DIR / t.trial_id,
-            config=t.config.to_dict(),
+            config=cap_torch_threads(t.config.to_dict(), threads),
             params=t.params,
             seed=t.seed,
             eval=evaluation,
@@ -136,11 +140,19 @@ def run_sweep(
     worker process ends, and ``KeyboardInterrupt`` is raised once the summary is written.
     """
     sweep_dir = Path(out) / sweep.spec.name
-    every_task = tasks_for(sweep, sweep_dir)
+    every_task = tasks_for(sweep, sweep_dir, backend.threads)
     tasks = [t for t in every_task if only is None or only(t.trial_id)]
     if not tasks:
         raise UserError(f"no trial of {sweep.path} matches --only")
     check_stale(tasks)
+    own = {t.trial_id: t.config.train.torch_threads for t in sweep.trials}
+    capped = sum(t.config["train"]["torch_threads"] < own[t.trial_id] for t in tasks)
+    if capped:
+        log(
+            f"sweep {sweep.spec.name}: {capped} trial(s) run with train.torch_threads = "
+            f"{backend.threads}, the threads each trial reserves (--cpus-per-trial), below "
+            "their config's; each trial's config.yaml records it"
+        )
     with folder_lock(sweep_dir, "sweep folder"), _stop_on_signals(sweep_dir):
         return _run_locked(sweep, sweep_dir, tasks, every_task, backend, trial_fn, log)
 

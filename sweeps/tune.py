@@ -28,7 +28,7 @@ import contextlib
 import threading
 import traceback
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -59,6 +59,8 @@ class WorkerTask:
     """Failed trials at which the workers give up."""
     worker: int
     sampler_key: int
+    threads: int | None = None
+    """Threads each trial may use (the pool's reservation); None: the config's own."""
 
 
 @dataclass
@@ -152,7 +154,7 @@ def run_worker(task: WorkerTask, after_trial: Callable[[], None] | None = None) 
             if started >= task.target or now["FAIL"] >= task.fail_limit:
                 break
             trial = opt.ask()
-        run_trial(opt, trial, task.study, task.study_dir)
+        run_trial(opt, trial, task.study, task.study_dir, task.threads)
         ran += 1
         with _locked(task.study_dir):
             write_report(opt, task.study_dir)
@@ -161,10 +163,16 @@ def run_worker(task: WorkerTask, after_trial: Callable[[], None] | None = None) 
     return {"worker": task.worker, "ran": ran}
 
 
-def run_trial(opt: optuna.Study, trial: optuna.Trial, study: Study, study_dir: Path) -> None:
+def run_trial(
+    opt: optuna.Study,
+    trial: optuna.Trial,
+    study: Study,
+    study_dir: Path,
+    threads: int | None = None,
+) -> None:
     """Run one trial and tell the storage how it ended (complete, pruned or failed)."""
     try:
-        value = objective(trial, study, study_dir)
+        value = objective(trial, study, study_dir, threads)
     except optuna.TrialPruned as exc:
         trial.set_user_attr("pruned", str(exc))
         opt.tell(trial, state=TrialState.PRUNED)
@@ -190,6 +198,7 @@ def _run_pool(
 ) -> None:
     """Run the workers on the process pool (or Ray), refreshing the bar meanwhile."""
     pool = make_backend(backend, len(tasks), address)
+    tasks = [replace(t, threads=pool.threads) for t in tasks]
     stop = threading.Event()
 
     def poll() -> None:

@@ -80,10 +80,13 @@ def decode_params(study: Study, params: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def objective(trial: optuna.Trial, study: Study, study_dir: Path) -> float:
+def objective(
+    trial: optuna.Trial, study: Study, study_dir: Path, threads: int | None = None
+) -> float:
     """Train and score one trial (see the module docstring); raises ``TrialPruned`` to prune.
 
     An invalid combination of sampled values raises ``ConfigError`` before any training.
+    ``threads``: the trial's CPU reservation, the cap on its ``train.torch_threads``.
     """
     from dronesearch.train.complete import adopt_run, complete_run  # lazy: worker only
 
@@ -91,7 +94,7 @@ def objective(trial: optuna.Trial, study: Study, study_dir: Path) -> float:
     params = suggest(trial, study)
     trial.set_user_attr("params", records.jsonable(params))
     source = f"{study.path}: trial {trial.number}"
-    configs = [trial_config(study, params, seed, source) for seed in spec.seeds]
+    configs = [trial_config(study, params, seed, source, threads) for seed in spec.seeds]
     trial.set_user_attr("config", configs[0].to_dict())
     retry_of = trial.user_attrs.get("retry_of")
     if retry_of is not None:  # an interrupted trial's point: every seed goes on from its run

@@ -426,3 +426,46 @@ def test_a_sweep_run_piece_by_piece_with_only_summarises_every_finished_trial(tm
     ]
     with (out / "tiny" / "summary.csv").open() as fh:
         assert len(list(csv.DictReader(fh))) == 4
+
+
+class _ReservingBackend(SerialBackend):
+    """In-process trials, but each reserving one thread, as a pool of 1-CPU workers does."""
+
+    threads = 1
+
+
+def test_trials_torch_threads_are_capped_at_the_reservation(tmp_path):
+    """Two 2-thread trials on 2 cores spin-wait each other (about 9x slower): a trial runs
+    with at most the threads it reserves, and its recorded config says so."""
+    path = write_sweep(
+        tmp_path, TINY.replace("total_steps: 100", "total_steps: 100\n      train.torch_threads: 2")
+    )
+    logged: list[str] = []
+    run_sweep(
+        load_sweep(path), tmp_path / "out", _ReservingBackend(), fake_trial, log=logged.append
+    )
+    trial = json.loads(
+        (tmp_path / "out" / "tiny" / TRIALS_DIR / "n_drones=2__seed=0" / "trial.json").read_text()
+    )
+    assert trial["config"]["train"]["torch_threads"] == 1
+    assert any("4 trial(s) run with train.torch_threads = 1" in line for line in logged)
+    # in-process (no reservation): the config's own
+    run_sweep(load_sweep(path), tmp_path / "serial", SerialBackend(), fake_trial, log=logged.append)
+    trial = json.loads(
+        (
+            tmp_path / "serial" / "tiny" / TRIALS_DIR / "n_drones=2__seed=0" / "trial.json"
+        ).read_text()
+    )
+    assert trial["config"]["train"]["torch_threads"] == 2
+
+
+def test_cap_torch_threads_never_raises_threads():
+    from dronesearch.sweeps.backends import cap_torch_threads
+
+    two = {"train": {"torch_threads": 2, "n_worlds": 4}}
+    assert cap_torch_threads(two, 1) == {"train": {"torch_threads": 1, "n_worlds": 4}}
+    assert two["train"]["torch_threads"] == 2  # not modified in place
+    assert cap_torch_threads(two, 4) is two
+    assert cap_torch_threads(two, None) is two
+    assert make_backend("local", workers=2, cpus_per_trial=2).threads == 2
+    assert SerialBackend().threads is None

@@ -11,6 +11,7 @@ import pytest
 
 from dronesearch.bench import train_suite as bench
 from dronesearch.bench.harness import DEFAULT_WORLDS, BenchOptions
+from dronesearch.experiment.errors import UserError
 
 ROOT = Path(__file__).resolve().parent.parent
 QUICK = BenchOptions(seconds=0.02, repeat=1, worlds=(1, 2))
@@ -81,3 +82,32 @@ def test_cli_json() -> None:
     assert [(r["learner"], r["drones"], r["worlds"]) for r in out["results"]] == [
         (lrn, n, b) for b in (1, 4) for n in (3, 5) for lrn in bench.LEARNERS
     ]
+
+
+def test_threads_time_every_row_at_each_count(monkeypatch: pytest.MonkeyPatch) -> None:
+    import torch
+
+    seen: list[int] = []
+
+    def timer(world, learner, b: int, seed: int) -> bench.Timer:
+        def run_for(seconds: float) -> tuple[float, float]:
+            seen.append(torch.get_num_threads())  # the count in force while timing
+            return 1.0, 1.0
+
+        return run_for
+
+    monkeypatch.setattr(bench, "reference_timer", timer)
+    monkeypatch.setattr(bench, "independent_timer", timer)
+    before = torch.get_num_threads()
+    rows = bench.run(BenchOptions(seconds=0.01, repeat=1, worlds=(1,), threads=(1, 2)))
+    assert [r["threads"] for r in rows] == [1] * 6 + [2] * 6
+    assert seen == [1] * 6 + [2] * 6
+    assert torch.get_num_threads() == before  # put back
+
+
+@pytest.mark.parametrize("bad", ["0", "1,x", "300"])
+def test_cli_rejects_bad_threads(bad: str) -> None:
+    from dronesearch.cli.bench import main
+
+    with pytest.raises(UserError, match="--threads"):
+        main(["--suite", "train", "--threads", bad])
