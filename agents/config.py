@@ -48,6 +48,25 @@ class PolicyKwargs(_Strict):
     not say (SB3's default: true)."""
 
 
+class WarmedUp:
+    """A learning rate ramped in: ``rate(p) x min(1, (1 - p) / fraction)``.
+
+    At SB3's progress remaining ``p`` (1 -> 0). A class, as SB3's ``LinearSchedule`` is, so
+    that a model zip pickles and loads it plainly.
+    """
+
+    def __init__(self, rate: float | Schedule, fraction: float) -> None:
+        self.rate, self.fraction = rate, fraction
+
+    def __call__(self, progress_remaining: float) -> float:
+        """The rate at ``progress_remaining``."""
+        rate = self.rate(progress_remaining) if callable(self.rate) else self.rate
+        return float(rate) * min(1.0, (1.0 - progress_remaining) / self.fraction)
+
+    def __repr__(self) -> str:
+        return f"WarmedUp(rate={self.rate!r}, fraction={self.fraction})"
+
+
 class LearnerConfig(_Strict):
     """How each drone learns. Defaults are the paper's Table I."""
 
@@ -69,6 +88,10 @@ class LearnerConfig(_Strict):
     ``LinearSchedule`` on its progress; without a step budget the rate stays constant)."""
     learning_rate_final_fraction: float = Field(0.0, ge=0.0, le=1.0)
     """The linear schedule's last learning rate, as a fraction of ``learning_rate``."""
+    learning_rate_warmup_fraction: float = Field(0.0, ge=0.0, lt=1.0)
+    """Ramp the learning rate in: over this share of ``train.total_steps`` it rises linearly
+    from 0 to the schedule's value, which it then follows (0: no warm-up; needs a step
+    budget). Smaller first updates, while the critic still knows nothing."""
     n_steps: int = Field(32, ge=1, le=8192)
     gamma: float = Field(0.99, ge=0.0, le=1.0)
     gae_lambda: float = Field(1.0, ge=0.0, le=1.0)
@@ -184,10 +207,13 @@ class LearnerConfig(_Strict):
 
     def learning_rate_fn(self) -> float | Schedule:
         """SB3's ``learning_rate`` argument: a number, or a schedule of the progress left."""
-        if self.learning_rate_schedule == "constant":
-            return self.learning_rate
-        end = self.learning_rate * self.learning_rate_final_fraction
-        return LinearSchedule(self.learning_rate, end, end_fraction=1.0)
+        rate: float | Schedule = self.learning_rate
+        if self.learning_rate_schedule == "linear":
+            end = self.learning_rate * self.learning_rate_final_fraction
+            rate = LinearSchedule(self.learning_rate, end, end_fraction=1.0)
+        if self.learning_rate_warmup_fraction > 0:
+            return WarmedUp(rate, self.learning_rate_warmup_fraction)
+        return rate
 
     def ent_coef_at(self, progress_remaining: float) -> float:
         """The entropy weight when ``progress_remaining`` (SB3's, 1 -> 0) of training is left."""

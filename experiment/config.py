@@ -71,6 +71,17 @@ class ExperimentConfig(BaseModel):
             raise ValueError("train.teammates drives every drone: leave at least one learner")
         return self
 
+    @model_validator(mode="after")
+    def _warmup_needs_a_step_budget(self) -> ExperimentConfig:
+        if self.learner.learning_rate_warmup_fraction > 0 and self.train.total_steps is None:
+            raise ValueError(
+                f"learner.learning_rate_warmup_fraction = "
+                f"{self.learner.learning_rate_warmup_fraction} ramps the rate in over a share "
+                "of train.total_steps, which is unset (the rate would stay 0): set "
+                "train.total_steps, or the warm-up to 0"
+            )
+        return self
+
     @property
     def training_world(self) -> WorldConfig:
         """The world the run trains in: ``world`` with ``train.world`` merged over it.

@@ -320,3 +320,14 @@ def test_a_bad_train_world_names_its_key_path(override, fragments):
     for fragment in fragments:
         assert fragment in str(err.value), (fragment, str(err.value))
     assert "(top level)" not in str(err.value)
+
+
+def test_learning_rate_warmup_needs_a_step_budget_and_a_share_below_one():
+    with pytest.raises(ConfigError) as err:
+        load_config(None, ["learner.learning_rate_warmup_fraction=0.2"])  # episodes budget only
+    assert "learner.learning_rate_warmup_fraction = 0.2" in str(err.value)
+    assert "train.total_steps" in str(err.value)
+    with pytest.raises(ConfigError, match=r"learner\.learning_rate_warmup_fraction"):
+        load_config(None, ["learner.learning_rate_warmup_fraction=1", "train.total_steps=100"])
+    cfg = load_config(None, ["learner.learning_rate_warmup_fraction=0.2", "train.total_steps=100"])
+    assert cfg.learner.learning_rate_warmup_fraction == 0.2

@@ -371,3 +371,26 @@ def test_linear_schedules_reach_their_final_values(sharing, ent_final):
     flat.train_iteration()
     model = flat._learners[0].model
     assert model.policy.optimizer.param_groups[0]["lr"] == 1e-3 and model.ent_coef == 0.01
+
+
+def test_learning_rate_warmup_ramps_in_then_follows_the_schedule(tmp_path):
+    """The rate rises linearly over the warm-up share of the budget, then decays as without
+    it; a saved model loads with its schedule (SB3 pickles it)."""
+    total = 4 * 8 * 10  # ten updates of 4 worlds x 8 steps
+    common = {"learning_rate_schedule": "linear", "learning_rate_final_fraction": 0.1}
+    rates = {}
+    for warm in (0.0, 0.45):
+        lrn = learner(learning_rate_warmup_fraction=warm, **common)
+        coord = Coordinator(WORLD, lrn, n_worlds=4, seed=0, total_world_steps=total)
+        rates[warm] = []
+        for _ in range(10):
+            coord.train_iteration()
+            rates[warm].append(coord._learners[0].model.policy.optimizer.param_groups[0]["lr"])
+    plain, warm = rates[0.0], rates[0.45]
+    # progress done after update k is (k + 1) / 10: ramp factors 0.1/0.45 .. 0.4/0.45, then 1
+    for k in range(4):
+        assert warm[k] == pytest.approx(plain[k] * (k + 1) / 10 / 0.45, rel=1e-9)
+    assert warm[:4] == sorted(warm[:4]) and warm[4:] == pytest.approx(plain[4:], rel=1e-12)
+    coord.save_models(tmp_path)
+    loaded = A2C.load(tmp_path / "drone_0.zip", device="cpu")
+    assert loaded.lr_schedule(0.9) == pytest.approx(coord.models[0].lr_schedule(0.9))
