@@ -62,7 +62,7 @@ def cap_torch_threads(config: dict[str, Any], threads: int | None) -> dict[str, 
     """``config`` (a resolved experiment config as a dict) with ``train.torch_threads`` capped.
 
     Why: torch spin-waits for its threads, so two trials of 2 threads each on 2 cores run
-    about 9x slower than two of 1 thread each (measured: ``docs/LOCKSTEP.md``, "Threads").
+    about 9x slower than two of 1 thread each (``docs/LOCKSTEP.md``, "Torch threads").
     A trial gets at most the threads its CPU reservation allows; the cap is written into the
     trial's own config, so the trial's ``config.yaml`` says how it ran and repeats it (the
     thread count changes an update's last bits: a 1-thread trial of a 2-thread config is
