@@ -37,10 +37,11 @@ class TrainConfig(BaseModel):
     """How many recent checkpoints to keep."""
     torch_threads: int = Field(1, ge=1, le=256)
     """``torch.set_num_threads`` for this run. Each count is its own run bit for bit (torch
-    splits an update's products by thread). Alone on 2 cores, 2 threads train ``fast.yaml``
-    about 1.3x faster than 1 (its update's products are large; the rollout's are not); runs
+    splits an update's products by thread). Alone on 2 cores, 2 threads trained ``fast.yaml``
+    1.08-1.16x faster than 1 (the update's products are large, the rollout's are not); runs
     side by side want 1 each: two 2-thread runs on 2 cores spin-wait for each other, about
-    9x slower. A sweep or study caps each trial's count at its CPU reservation."""
+    9x slower (docs/LOCKSTEP.md, "Torch threads"). A sweep or study caps each trial's count
+    at its CPU reservation."""
     teammates: dict[int, TeammateName] = Field(default_factory=dict)
     """Drones driven by a fixed baseline instead of learning, e.g. ``{1: wall_avoiding}``;
     the other drones learn (at least one must). Evaluation plays the same mixed team."""
