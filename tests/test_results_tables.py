@@ -40,16 +40,25 @@ COMMANDS = {
         "--extra",
         "3=docs/goal2/crash_lock/train_fence_penalty.csv",
     ],
+    "learning rate warm-up, 2 drones, 20 seeds": [
+        "docs/goal2/crash_lock/lr_warmup.csv",
+        "learner.learning_rate_warmup_fraction",
+        "--seeds",
+        *[str(s) for s in range(20)],
+    ],
 }
+ROWS = {"learning rate warm-up, 2 drones, 20 seeds": 1}
+"""Rows of a table other than the five grid points of goal 2."""
 
 
-@pytest.mark.parametrize("args", COMMANDS.values(), ids=list(COMMANDS))
-def test_a_goal2_table_in_the_docs_is_what_its_command_prints(args: list[str]) -> None:
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_a_goal2_table_in_the_docs_is_what_its_command_prints(name: str) -> None:
+    args = COMMANDS[name]
     out = subprocess.run(
         [sys.executable, str(TABLE), *args], cwd=ROOT, capture_output=True, text=True, check=True
     ).stdout
     rows = out.splitlines()[2:]  # below the header and its rule
-    assert len(rows) == 5, out
+    assert len(rows) == ROWS.get(name, 5), out
     doc = (ROOT / "docs" / "REPRODUCTION.md").read_text()
     for line in rows:
         assert line in doc, f"not in docs/REPRODUCTION.md: {line}"

@@ -6,8 +6,11 @@
 # budget (0.9 M world-steps), then follows fast.yaml's decay: plain DA2C, only the schedule
 # changes. The 2-drone point, where 1 of 9 fast.yaml seeds locked (issue9_lock_rate.yaml).
 # A drone counts as locked when the greedy team crashes in most episodes.
+# Result (docs/REPRODUCTION.md "Ramping the learning rate in"; summary
+# docs/goal2/crash_lock/lr_warmup.csv): seeds 0-19, no lock (at most 0.002 crashes per
+# episode), 2649.7 +- 12.0 greedy, 99.4% of the sweep, lowest seed 2622.5. Seeds 20-23 not run.
 # Expected runtime on 2 cores (--workers 2): 4-5 minutes per trial, two side by side.
-#   dronesearch sweep configs/sweeps/issue9_lr_warmup.yaml --workers 2
+#   dronesearch sweep configs/sweeps/issue9_lr_warmup.yaml --workers 2 --only '*seed=[0-9]' --only '*seed=1[0-9]'
 name: issue9_lr_warmup
 description: "fast.yaml at 2 drones with the learning rate ramped in over 15% of the budget"
 base: ../fast.yaml
