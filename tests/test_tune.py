@@ -353,3 +353,15 @@ def test_a_second_driver_of_one_study_is_refused(tmp_path, capsys):
     err = capsys.readouterr().err
     assert status == 2 and "study folder is in use by process" in err
     assert not (out / "tiny" / "study.db").exists()
+
+
+def test_a_pool_trial_runs_with_at_most_its_reserved_threads(tmp_path):
+    """As in a sweep: two 2-thread trials on 2 cores spin-wait each other (about 9x slower)."""
+    path = write_study(tmp_path)
+    data = yaml.safe_load(path.read_text())
+    data["overrides"]["train.torch_threads"] = 2
+    path.write_text(yaml.safe_dump(data))
+    study = load_study(path)
+    assert trial_config(study, {}, 0).train.torch_threads == 2  # in-process: the config's
+    assert trial_config(study, {}, 0, threads=1).train.torch_threads == 1
+    assert trial_config(study, {}, 0, threads=4).train.torch_threads == 2
