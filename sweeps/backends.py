@@ -42,9 +42,15 @@ class Backend(Protocol):
     """Runs ``fn`` over tasks, yielding each task with its result (or the worker's error)."""
 
     name: str
-    threads: int | None
-    """Threads each trial may use (its CPU reservation); None: the whole process's (in-process
-    trials). A trial's ``train.torch_threads`` is capped at it (``cap_torch_threads``)."""
+
+    @property
+    def threads(self) -> int | None:
+        """Threads each trial may use (its CPU reservation); None: the process's own.
+
+        None for in-process trials. A trial's ``train.torch_threads`` is capped at it
+        (``cap_torch_threads``).
+        """
+        ...
 
     def run(
         self, fn: Callable[[T], dict[str, Any]], tasks: Sequence[T]
@@ -130,7 +136,7 @@ class LocalBackend:
         if workers is not None and workers < 1:
             raise UserError(f"--workers must be at least 1, got {workers}")
         self.workers = workers or max(1, default_workers() // threads)
-        self.threads: int | None = threads
+        self.threads = threads
 
     def run(
         self, fn: Callable[[T], dict[str, Any]], tasks: Sequence[T]
@@ -142,7 +148,7 @@ class LocalBackend:
             max_workers=min(self.workers, len(tasks)),
             mp_context=multiprocessing.get_context("spawn"),
             initializer=limit_threads,
-            initargs=(self.threads or 1,),
+            initargs=(self.threads,),
         )
         pending: dict[Future[dict[str, Any]], T] = {}
         try:
@@ -184,7 +190,7 @@ class RayBackend:
         self.address = address
         self.cpus_per_trial = cpus_per_trial
         self.workers = workers
-        self.threads: int | None = max(1, int(cpus_per_trial))
+        self.threads = max(1, int(cpus_per_trial))
 
     def run(
         self, fn: Callable[[T], dict[str, Any]], tasks: Sequence[T]
@@ -194,7 +200,7 @@ class RayBackend:
 
         if not tasks:
             return
-        threads = self.threads or 1
+        threads = self.threads
         started = not ray.is_initialized()
         if started:
             # A local instance gets --workers CPUs (default: all cores); a cluster has its own.

@@ -264,7 +264,7 @@ def trial_config(
     data["seed"] = seed
     data["name"] = study.spec.name
     cfg = validate_config(data, source=source)
-    if threads is None or cfg.train.torch_threads <= threads:
+    if threads is None:
         return cfg
     return validate_config(cap_torch_threads(cfg.to_dict(), threads), source=source)
 
