@@ -182,18 +182,24 @@ def torch_cpu_capability() -> str | None:
 
 
 def numpy_cpu_level() -> str | None:
-    """The highest x86-64 level numpy's SIMD kernels use here (``X86_V4`` is AVX-512).
+    """The SIMD target of numpy's float32 ``sin`` kernel here (``X86_V3`` is AVX2, ``X86_V4``
+    AVX-512).
 
-    The world's float32 trigonometry rounds differently per level, so a seed's world differs
-    in the last bits between machines of different levels (``tests/test_paper_world_fingerprint``).
-    None off x86-64.
+    The world's float32 trigonometry rounds differently per target, so a seed's world differs
+    in the last bits between machines whose kernels differ (``tests/test_paper_world_fingerprint``).
+    Read through numpy's public ``numpy.lib.introspect.opt_func_info``, which names the kernel
+    a function dispatches to (``baseline(X86_V2)`` when none above the build's baseline runs);
+    None where numpy reports none.
     """
     try:
-        from numpy._core._multiarray_umath import __cpu_features__
-    except ImportError:
+        from numpy.lib.introspect import opt_func_info
+    except ImportError:  # numpy < 2.0
         return None
-    levels = [k for k, on in __cpu_features__.items() if on and k.startswith("X86_V")]
-    return max(levels) if levels else None
+    info = opt_func_info(func_name="^sin$", signature="float32")
+    current = info.get("sin", {}).get("ff", {}).get("current")
+    if not current:
+        return None
+    return str(current).removeprefix("baseline(").removesuffix(")")
 
 
 def write_meta(run_dir: Path, cfg: ExperimentConfig) -> dict[str, Any]:

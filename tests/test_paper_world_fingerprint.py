@@ -22,7 +22,10 @@ To re-record (only if the paper's world is meant to change, or for another CPU l
 from __future__ import annotations
 
 import hashlib
+import os
 import platform
+import subprocess
+import sys
 from typing import Any
 
 import numpy as np
@@ -173,6 +176,19 @@ def test_default_world_pettingzoo_matches_pre_issue13_fingerprint():
     assert got in RECORDED_PETTINGZOO.values(), (
         f"{got} is none of {RECORDED_PETTINGZOO}; numpy here: {numpy_cpu_level()}"
     )
+
+
+def test_numpy_cpu_level_names_the_kernel_numpy_dispatches_to():
+    """meta.json's ``numpy_cpu_level`` follows numpy's own dispatch: with its AVX2 and AVX-512
+    kernels switched off, numpy runs its baseline (X86_V2) kernels, and the level says so."""
+    here = numpy_cpu_level()
+    assert here in ("X86_V2", "X86_V3", "X86_V4"), here
+    env = {**os.environ, "NPY_DISABLE_CPU_FEATURES": "X86_V3 X86_V4"}
+    probe = "from dronesearch.experiment.rundir import numpy_cpu_level; print(numpy_cpu_level())"
+    out = subprocess.run(
+        [sys.executable, "-c", probe], env=env, capture_output=True, text=True, check=True
+    )
+    assert out.stdout.strip() == "X86_V2"
 
 
 def main() -> None:

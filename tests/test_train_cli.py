@@ -60,7 +60,7 @@ def test_train_writes_the_run_folder(
     assert meta["git_revision"] is None or len(meta["git_revision"]) == 40
     assert isinstance(meta["torch_cpu_capability"], str) and meta["torch_cpu_capability"]
     assert "cpu" in meta  # the model name where the system tells it (None otherwise)
-    assert "numpy_cpu_level" in meta  # X86_V2..X86_V4 on x86-64, None elsewhere
+    assert "numpy_cpu_level" in meta  # the target of numpy's float32 sin kernel: X86_V3 is AVX2
 
     records = read_metrics(run)
     assert records and [r["episode"] for r in records] == list(range(len(records)))
