@@ -208,11 +208,7 @@ def _read_with_bases(path: Path, chain: list[Path]) -> dict[str, Any]:
             f"{path}: base: {base!r} is not allowed: the path of another experiment config "
             "file (relative to this file), or null for none, is expected"
         )
-    base_path = Path(base) if Path(base).is_absolute() else path.parent / base
-    if base_path.is_dir():
-        raise ConfigError(f"{path}: base: {base!r} is a folder, not a config file ({base_path})")
-    if not base_path.is_file():
-        raise ConfigError(f"{path}: base: {base!r} not found (looked for {base_path})")
+    base_path = resolve_base(base, path)
     if base_path.resolve() in [p.resolve() for p in chain]:
         loop = " -> ".join(str(p) for p in (*chain, base_path))
         raise ConfigError(f"{path}: base: {base!r} makes a loop of base files: {loop}")
@@ -223,6 +219,28 @@ def _read_with_bases(path: Path, chain: list[Path]) -> dict[str, Any]:
             raise
         raise ConfigError(f"{path}: base: {base!r}: {exc}") from None
     return merge_over(under, data)
+
+
+def resolve_base(base: str, named_in: Path) -> Path:
+    """The file a ``base:`` names: relative to the folder of the file ``named_in`` (or absolute).
+
+    One rule for experiment configs, sweep files and study files alike, so a file means the same
+    from any working directory. A base that is missing there but found relative to the working
+    directory is still refused, with the path to write instead.
+    """
+    base_path = Path(base) if Path(base).is_absolute() else named_in.parent / base
+    if base_path.is_dir():
+        raise ConfigError(f"{named_in}: base: {base!r} is a folder, not a config file ({base_path})")
+    if not base_path.is_file():
+        hint = ""
+        if Path(base).is_file():
+            relative = os.path.relpath(Path(base).resolve(), named_in.parent.resolve())
+            hint = (
+                f"; {base!r} exists relative to the working directory, but a base is relative "
+                f"to the file that names it: write base: {Path(relative).as_posix()}"
+            )
+        raise ConfigError(f"{named_in}: base: {base!r} not found (looked for {base_path}){hint}")
+    return base_path
 
 
 def merge_over(

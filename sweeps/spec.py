@@ -2,7 +2,7 @@
 
 ```yaml
 name: fig7_team_size          # the sweep folder's name (letters, digits, _ . -)
-base: ../fast.yaml            # relative to this file, else to the working directory
+base: ../fast.yaml            # relative to this file (as a config's base is)
 grid:                         # cartesian product over these key paths
   world.n_drones: [2, 3, 4, 5, 6]
 overrides:                    # fixed values for every trial, applied before the grid
@@ -43,6 +43,7 @@ from dronesearch.experiment.config import (
     ExperimentConfig,
     read_config_data,
     read_yaml,
+    resolve_base,
     validate_config,
 )
 from dronesearch.experiment.errors import ConfigError
@@ -212,18 +213,6 @@ def expand(spec: SweepSpec, path: Path) -> list[Trial]:
             config = validate_config(data, source=f"{path}: trial {trial_id}")
             trials.append(Trial(trial_id=trial_id, params=params, seed=seed, config=config))
     return trials
-
-
-def resolve_base(base: str, sweep_path: Path) -> Path:
-    """A base config path: relative to the sweep file's folder, else to the working dir."""
-    candidates = (
-        [Path(base)] if Path(base).is_absolute() else [sweep_path.parent / base, Path(base)]
-    )
-    for candidate in candidates:
-        if candidate.is_file():
-            return candidate
-    tried = " or ".join(str(c) for c in candidates)
-    raise ConfigError(f"{sweep_path}: base config {base!r} not found (tried {tried})")
 
 
 def _set_path(data: dict[str, Any], key: str, value: Any, where: str) -> None:

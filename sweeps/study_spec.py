@@ -2,7 +2,7 @@
 
 ```yaml
 name: fast_a2c                 # the study folder's name (letters, digits, _ . -)
-base: ../fast.yaml             # relative to this file, else to the working directory
+base: ../fast.yaml             # relative to this file (as a config's base is)
 overrides: {train.total_steps: 3000000}   # fixed for every trial
 space:                         # key path -> distribution
   learner.learning_rate: {type: float, low: 3.0e-4, high: 3.0e-3, log: true}
@@ -38,12 +38,13 @@ from dronesearch.experiment.config import (
     ExperimentConfig,
     read_config_data,
     read_yaml,
+    resolve_base,
     validate_config,
 )
 from dronesearch.experiment.errors import ConfigError
 from dronesearch.experiment.schema import describe_error
 from dronesearch.sweeps.backends import cap_torch_threads
-from dronesearch.sweeps.spec import _KEY, Seeds, _set_path, resolve_base
+from dronesearch.sweeps.spec import _KEY, Seeds, _set_path
 
 
 class _Strict(BaseModel):

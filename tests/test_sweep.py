@@ -117,14 +117,23 @@ def test_expansion_ids_and_configs(tmp_path):
         assert cfg.world.area_width_m == 20.0  # from the base (smoke) config
 
 
-def test_base_relative_to_sweep_file_then_cwd(tmp_path, monkeypatch):
+def test_base_is_relative_to_the_sweep_file_as_a_configs_is(tmp_path, monkeypatch):
     (tmp_path / "sub").mkdir()
     shutil.copy(SMOKE, tmp_path / "base.yaml")
     path = write_sweep(tmp_path / "sub", "name: rel\nbase: ../base.yaml\n")
     assert load_sweep(path).trials[0].config.world.area_width_m == 20.0
+    # A path that only the working directory makes right is refused, with the path to write.
     monkeypatch.chdir(tmp_path)
     path = write_sweep(tmp_path / "sub", "name: cwd\nbase: base.yaml\n", name="cwd.yaml")
-    assert load_sweep(path).trials[0].config.world.area_width_m == 20.0
+    with pytest.raises(ConfigError) as err:
+        load_sweep(path)
+    message = str(err.value)
+    assert (
+        f"{path}: base: 'base.yaml' not found (looked for {tmp_path / 'sub' / 'base.yaml'})"
+        in message
+    )
+    assert "relative to the working directory" in message
+    assert message.endswith("write base: ../base.yaml")
 
 
 def test_grid_over_base_files(tmp_path):
@@ -156,7 +165,7 @@ def test_a_base_config_may_itself_be_based_on_another(tmp_path):
         ("name: x\nbase: SMOKE\nseeds: [1, 1]\n", "seeds repeat"),
         ("name: x\nbase: SMOKE\ngrid:\n  seed: [1, 2]\n", "'seed' cannot be swept"),
         ("name: x\nbase: SMOKE\ngrid:\n  world..x: [1]\n", "'world..x' is not a key path"),
-        ("name: x\nbase: nowhere.yaml\n", "base config 'nowhere.yaml' not found"),
+        ("name: x\nbase: nowhere.yaml\n", "base: 'nowhere.yaml' not found"),
         ("name: x\nbase: SMOKE\neval:\n  policies: [learned, greedy]\n", "eval.policies.1"),
         ("name: x\nbase: SMOKE\neval:\n  episode: 5\n", "eval.episode: unknown key"),
         ("name: 'a b'\nbase: SMOKE\n", "name: 'a b' is not allowed"),
