@@ -46,8 +46,14 @@ COMMANDS = {
         "--seeds",
         *[str(s) for s in range(20)],
     ],
+    "learning rate warm-up, 3 x 3, 5 seeds": [
+        "docs/goal2/crash_lock/lr_warmup_3x3.csv",
+        "learner.learning_rate_warmup_fraction",
+        "--seeds",
+        *[str(s) for s in range(5)],
+    ],
 }
-ROWS = {"learning rate warm-up, 2 drones, 20 seeds": 1}
+ROWS = {"learning rate warm-up, 2 drones, 20 seeds": 1, "learning rate warm-up, 3 x 3, 5 seeds": 1}
 """Rows of a table other than the five grid points of goal 2."""
 
 
