@@ -4,6 +4,8 @@ without its table, fails here."""
 
 from __future__ import annotations
 
+import csv
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -12,6 +14,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 TABLE = ROOT / "docs" / "goal2" / "table.py"
+SAMPLED = ROOT / "docs" / "goal2" / "sampled.py"
 STAGNATION_200 = [
     "--extra",
     "3=docs/issue9_tail/issue9_stagnation_steps.csv",
@@ -68,3 +71,72 @@ def test_a_goal2_table_in_the_docs_is_what_its_command_prints(name: str) -> None
     doc = (ROOT / "docs" / "REPRODUCTION.md").read_text()
     for line in rows:
         assert line in doc, f"not in docs/REPRODUCTION.md: {line}"
+
+
+def _trial(sweep: Path, trial_id: str, greedy: float, sampled: float | None) -> None:
+    """A finished trial folder: its result (greedy) and, if given, its sampled evaluation."""
+    folder = sweep / "trials" / trial_id
+    (folder / "run").mkdir(parents=True)
+    policies = {
+        "learned": {"team_return": {"mean": greedy}, "success_rate": 0.9},
+        "sweep": {"team_return": {"mean": 2665.9}, "success_rate": 1.0},
+    }
+    result = {
+        "trial_id": trial_id,
+        "params": {"world.n_drones": 5},
+        "seed": 0,
+        "status": "ok",
+        "train_wall_time_s": 400.0,
+        "eval": policies,
+    }
+    (folder / "result.json").write_text(json.dumps(result))
+    if sampled is not None:
+        (folder / "run" / "eval_sampled").mkdir()
+        evaluation = {
+            "deterministic": False,
+            "policies": {"learned": {"team_return": {"mean": sampled}, "success_rate": 1.0}},
+        }
+        (folder / "run" / "eval_sampled" / "eval.json").write_text(json.dumps(evaluation))
+
+
+def test_the_sampled_summary_takes_the_learned_columns_from_the_sampled_evaluation(
+    tmp_path: Path,
+) -> None:
+    sweep = tmp_path / "sweep"
+    (sweep / "trials").mkdir(parents=True)
+    (sweep / "summary.json").write_text(json.dumps({"grid": ["world.n_drones"]}))
+    _trial(sweep, "n_drones=5__seed=0", greedy=2554.6, sampled=2649.2)
+    _trial(sweep, "n_drones=5__seed=1", greedy=2600.0, sampled=None)
+    out = tmp_path / "sampled.csv"
+    done = subprocess.run(
+        [sys.executable, str(SAMPLED), str(sweep), "--out", str(out)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert "n_drones=5__seed=1: no run/eval_sampled/eval.json, left out" in done.stderr
+    with out.open(newline="") as fh:
+        (row,) = list(csv.DictReader(fh))
+    assert row["trial_id"] == "n_drones=5__seed=0"
+    assert float(row["eval.learned.team_return.mean"]) == 2649.2
+    assert float(row["eval.learned.success_rate"]) == 1.0
+    assert float(row["eval.sweep.team_return.mean"]) == 2665.9  # the same episodes' reference
+    assert row["world.n_drones"] == "5"
+
+
+def test_the_sampled_summary_refuses_a_greedy_evaluation(tmp_path: Path) -> None:
+    sweep = tmp_path / "sweep"
+    (sweep / "trials").mkdir(parents=True)
+    (sweep / "summary.json").write_text(json.dumps({"grid": ["world.n_drones"]}))
+    _trial(sweep, "n_drones=5__seed=0", greedy=2554.6, sampled=2649.2)
+    path = sweep / "trials" / "n_drones=5__seed=0" / "run" / "eval_sampled" / "eval.json"
+    path.write_text(json.dumps({"deterministic": True, "policies": {"learned": {}}}))
+    done = subprocess.run(
+        [sys.executable, str(SAMPLED), str(sweep), "--out", str(tmp_path / "x.csv")],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode != 0
+    assert "is a greedy evaluation, not a sampled one" in done.stderr
