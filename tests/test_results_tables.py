@@ -78,8 +78,8 @@ def _trial(sweep: Path, trial_id: str, greedy: float, sampled: float | None) -> 
     folder = sweep / "trials" / trial_id
     (folder / "run").mkdir(parents=True)
     policies = {
-        "learned": {"team_return": {"mean": greedy}, "success_rate": 0.9},
-        "sweep": {"team_return": {"mean": 2665.9}, "success_rate": 1.0},
+        "learned": {"team_return": {"mean": greedy}, "success_rate": 0.9, "crashes_per_episode": 0},
+        "sweep": {"team_return": {"mean": 2665.9}, "success_rate": 1.0, "crashes_per_episode": 0},
     }
     result = {
         "trial_id": trial_id,
@@ -94,7 +94,13 @@ def _trial(sweep: Path, trial_id: str, greedy: float, sampled: float | None) -> 
         (folder / "run" / "eval_sampled").mkdir()
         evaluation = {
             "deterministic": False,
-            "policies": {"learned": {"team_return": {"mean": sampled}, "success_rate": 1.0}},
+            "policies": {
+                "learned": {
+                    "team_return": {"mean": sampled},
+                    "success_rate": 1.0,
+                    "crashes_per_episode": 0,
+                }
+            },
         }
         (folder / "run" / "eval_sampled" / "eval.json").write_text(json.dumps(evaluation))
 
@@ -123,6 +129,27 @@ def test_the_sampled_summary_takes_the_learned_columns_from_the_sampled_evaluati
     assert float(row["eval.learned.success_rate"]) == 1.0
     assert float(row["eval.sweep.team_return.mean"]) == 2665.9  # the same episodes' reference
     assert row["world.n_drones"] == "5"
+    table = subprocess.run(
+        [sys.executable, str(TABLE), str(out), "world.n_drones", "--seeds", "0"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    assert "| n_drones | seeds | sampled per seed |" in table
+    assert "| 5 | 1 | 2649.2 |" in table
+    # a greedy source beside it (another seed) is refused: one table, one kind of return
+    greedy = tmp_path / "greedy.csv"
+    with greedy.open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=[k for k in row if k != "eval.learned.sampled"])
+        writer.writeheader()
+        writer.writerow({**{k: v for k, v in row.items() if k in writer.fieldnames}, "seed": 1})
+    mixed = subprocess.run(
+        [sys.executable, str(TABLE), str(out), str(greedy), "world.n_drones", "--seeds", "0", "1"],
+        capture_output=True,
+        text=True,
+    )
+    assert mixed.returncode != 0
+    assert "mix greedy and sampled" in mixed.stderr
 
 
 def test_the_sampled_summary_refuses_a_greedy_evaluation(tmp_path: Path) -> None:

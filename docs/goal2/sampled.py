@@ -7,7 +7,8 @@ trained team can play the same paired episodes sampling its actions:
 
 This script writes the sweeps' summary CSV with every ``eval.learned.*`` column taken from
 those evaluations; the other columns (the scripted sweep's return on the same episodes, the
-training times) stay. ``docs/goal2/table.py`` then prints the sampled table from it. A trial
+training times) stay, and ``eval.learned.sampled`` is 1. ``docs/goal2/table.py`` then prints
+the sampled table from it (its header says "sampled per seed"). A trial
 without ``run/eval_sampled/eval.json`` is left out, and named on stderr.
 
     python docs/goal2/sampled.py runs/sweeps/issue9_lr_warmup_goal2 \
@@ -25,6 +26,8 @@ from typing import Any
 
 from dronesearch.sweeps.report import summary_row
 
+SAMPLED_COLUMN = "eval.learned.sampled"
+"""The column that marks a row's learned returns as sampled (docs/goal2/table.py reads it)."""
 SAMPLED = Path("run") / "eval_sampled" / "eval.json"
 """Where a trial's sampled evaluation is, under its trial folder."""
 
@@ -49,7 +52,7 @@ def sampled_rows(sweep_dir: Path) -> list[dict[str, Any]]:
         if evaluation.get("deterministic", True):
             raise SystemExit(f"{sampled} is a greedy evaluation, not a sampled one")
         result["eval"] = {**result["eval"], "learned": evaluation["policies"]["learned"]}
-        rows.append(summary_row(result, keys))
+        rows.append({**summary_row(result, keys), SAMPLED_COLUMN: 1})
     return rows
 
 

@@ -10,7 +10,8 @@ VALUE=SWEEP_DIR: its trials join those of VALUE (a sweep that has KEY in its gri
 VALUE trials only). --where KEY=VALUE keeps only the trials with that grid value, of every
 source (repeatable; a source without KEY passes): a sweep shaped as a cross of two keys
 gives one table per key. Failed trials are left out; the seeds column says how many each
-row has.
+row has. The learned teams' returns are greedy, or sampled for the summaries that
+docs/goal2/sampled.py writes (the header says which; a mix is refused).
 
     python docs/goal2/table.py runs/sweeps/fig8_targets world.n_targets \
         --extra 3=runs/sweeps/issue9_entropy_decay --seeds 0 1 2
@@ -26,6 +27,9 @@ import json
 import statistics
 from pathlib import Path
 from typing import Any
+
+SAMPLED_COLUMN = "eval.learned.sampled"
+"""1 in the rows of docs/goal2/sampled.py's summaries: the learned team sampled its actions."""
 
 
 def trials(source: Path) -> list[dict[str, Any]]:
@@ -94,8 +98,12 @@ def main() -> None:
             for t in trials(Path(folder))
             if t["seed"] in args.seeds - have and all(t.get(k, v) == v for k, v in keep)
         ]
+    modes = {bool(t.get(SAMPLED_COLUMN)) for rows in points.values() for t in rows}
+    if len(modes) > 1:
+        raise SystemExit("the sources mix greedy and sampled evaluations (docs/goal2/sampled.py)")
+    mode = "sampled" if modes == {True} else "greedy"
     print(
-        f"| {args.key.split('.')[-1]} | seeds | greedy per seed | mean +- std | all found | "
+        f"| {args.key.split('.')[-1]} | seeds | {mode} per seed | mean +- std | all found | "
         "crashes / ep. | sweep | learned / sweep | training time |"
     )
     print("| ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |")
