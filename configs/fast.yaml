@@ -27,10 +27,18 @@
 #   this value grows while it does, so what it sees changes (with the inset memory alone:
 #   2588.0, configs/ablations/fast_wall_inset.yaml; saturating at 100 steps: 2649.4, at 50:
 #   2616.5 on seed 0). Own memory only: still DA2C;
+# - the learning rate ramped in linearly from 0 over the first 15% of the budget, then
+#   decaying as above: the crash lock (a drone trained into a wall crash it never unlearns,
+#   about one seed in ten without the ramp, ablations/fast_no_warmup.yaml) forms in the first
+#   million world-steps, while the rate is at its largest and the critic knows nothing yet;
+#   with the ramp no drone of 46 trials locked (docs/REPRODUCTION.md "Ramping the learning
+#   rate in"). Plain DA2C: only the schedule changes;
 # - a budget of 6 M world-steps (256-262 s of training for the centre-probe config on the
 #   machine of docs/REPRODUCTION.md's tables; this config costs the same per world-step).
-# Greedy 2653.6 +- 8.0 over seeds 0-4, every seed 2641.6-2661.2, no crash
-# (configs/sweeps/issue9_stagnation_steps.yaml --only 'stagnation_steps=200__*').
+# Greedy 2650.1 +- 11.9 over seeds 0-4, every seed 2636.6-2663.2, no crash
+# (configs/sweeps/issue9_lr_warmup_3x3.yaml); without the ramp 2653.6 +- 8.0. At every team
+# size 2-6 and target count 2-6 (configs/sweeps/issue9_lr_warmup_goal2.yaml, 3 seeds), learned /
+# sweep greedy 96.6-99.6% (4 and 5 drones below 98%), sampling the actions 98.9-99.6%.
 name: fast
 seed: 0
 world:
@@ -52,6 +60,7 @@ learner:
   learning_rate: 2.88e-3
   learning_rate_schedule: linear
   learning_rate_final_fraction: 0.0
+  learning_rate_warmup_fraction: 0.15
   n_steps: 32
   gamma: 0.99
   gae_lambda: 0.98

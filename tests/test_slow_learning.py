@@ -20,13 +20,14 @@ FAST = Path(__file__).resolve().parent.parent / "configs" / "fast.yaml"
 
 @pytest.mark.slow
 def test_fast_config_learns_to_search_the_paper_world(tmp_path: Path) -> None:
-    # Seed 0 of today's fast.yaml (the stagnation_steps=200 trials of
-    # configs/sweeps/issue9_stagnation_steps.yaml) scored 2656.2 greedy on 500 episodes (99.6%
-    # finding every target, no crash) and 2658.5 with 100% on the 100 episodes this test plays
-    # (`dronesearch eval RUN --episodes 100`). On those 100, seeds 1-4 scored 2646.1, 2661.7,
-    # 2623.4, 2660.4 (97-100%), so another machine's floating point, which makes another run,
-    # still passes. The inset memory without the stagnation feature has seeds whose greedy
-    # teams loop (2566.3 on 500 episodes), and the config before issue 9 scored 2278 on 500.
+    # Seed 0 of today's fast.yaml (seed 0 of configs/sweeps/issue9_lr_warmup_3x3.yaml, the
+    # learning rate ramped in) scored 2638.5 greedy on 500 episodes (98.8% finding every
+    # target, no crash) and 2631.2 with 98% on the 100 episodes this test plays
+    # (`dronesearch eval RUN --episodes 100`). On those 100, seeds 1-4 scored 2663.6, 2640.9,
+    # 2661.5, 2655.8 (99-100%), so another machine's floating point, which makes another run,
+    # still passes. Before the ramp (ablations/fast_no_warmup.yaml) seed 0 scored 2658.5 there;
+    # the inset memory without the stagnation feature has seeds whose greedy teams loop
+    # (2566.3 on 500 episodes), and the config before issue 9 scored 2278 on 500.
     cfg = load_config(FAST, ["train.final_eval_episodes=0"])
     run = train_run(cfg, tmp_path, progress=False)
     summary = evaluate_run(run, ["learned", "wall_avoiding"], episodes=100, write=False)

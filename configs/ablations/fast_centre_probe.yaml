@@ -1,6 +1,7 @@
 # The headline configs/fast.yaml from the issue-9 study until 2026-12-16, kept so that the
 # sweeps and tables measured with it still reproduce: greedy 2637.6 +- 2.8 over seeds 0-4
-# (configs/sweeps/issue9_entropy_decay.yaml). Today's fast.yaml adds two things to it: the
+# (configs/sweeps/issue9_entropy_decay.yaml). ablations/fast_no_warmup.yaml (fast.yaml until
+# 2026-12-18; today's adds a learning-rate ramp) adds two things to it: the
 # coverage memory probes the edge cells 1 m inside the wall (with the `frontier` features
 # pointing at that probe), and the `stagnation` feature (docs/REPRODUCTION.md, "A way out of
 # the loop"). This one probes every cell at its centre, so the strips along the walls can

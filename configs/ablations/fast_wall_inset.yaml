@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_no_warmup.yaml (until 2026-12-18): "today's fast.yaml"
+# below means that config; today's ramps the learning rate in.
 # ablations/fast_centre_probe.yaml (fast.yaml until 2026-12-16) with the edge cells of the
 # coverage memory probed 1 m inside the wall and the `frontier` features pointing at that
 # probe (issue 9, docs/REPRODUCTION.md "Where the greedy team misses targets"): better with

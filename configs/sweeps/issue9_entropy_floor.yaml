@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_no_warmup.yaml (until 2026-12-18): "today's fast.yaml"
+# below means that config; today's ramps the learning rate in.
 # Issue 9, goal 2: the crash-locked drone. With today's configs/fast.yaml, three of eleven
 # goal-2 trials (2 drones seed 1, 5 drones seed 2, 2 targets seed 1) trained one drone into a
 # fixed path that ends in a wall, while the entropy weight and the learning rate decayed to 0
@@ -20,7 +22,7 @@
 #   dronesearch sweep configs/sweeps/issue9_entropy_floor.yaml --workers 2 --only 'n_drones=3__n_targets=3__*'
 name: issue9_entropy_floor
 description: "fast.yaml with the entropy weight decaying to a floor, on the crash-locked trials"
-base: ../fast.yaml
+base: ../ablations/fast_no_warmup.yaml
 grid:
   world.n_drones: [2, 3, 5]
   world.n_targets: [2, 3]

@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_no_warmup.yaml (until 2026-12-18): "fast.yaml" below
+# means that config; today's ramps the learning rate in.
 # Issue 9, goal 2 with the labelled variant configs/variants/fast_train_fence50.yaml (a fence
 # with a penalty of 50 in training only, evaluated in the paper's world): every team size 2-6
 # with 3 targets and every target count 2-6 with 3 drones, three seeds, as

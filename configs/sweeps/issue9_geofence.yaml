@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_no_warmup.yaml (until 2026-12-18): "today's fast.yaml"
+# below means that config; today's ramps the learning rate in.
 # Issue 9, goal 2: the crash-locked drone. With today's configs/fast.yaml, three of eleven
 # goal-2 trials (2 drones seed 1, 5 drones seed 2, 2 targets seed 1) trained one drone into a
 # fixed path that ends in a wall (docs/REPRODUCTION.md "Goal 2 with today's fast.yaml").
@@ -18,7 +20,7 @@
 #   dronesearch sweep configs/sweeps/issue9_geofence.yaml --only 'n_drones=2__n_targets=3__seed=1'
 name: issue9_geofence
 description: "fast.yaml in a world with a 1.6 m geofence, on the goal-2 grid points"
-base: ../fast.yaml
+base: ../ablations/fast_no_warmup.yaml
 grid:
   world.n_drones: [2, 3, 5]
   world.n_targets: [2, 3]

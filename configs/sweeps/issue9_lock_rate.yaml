@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_no_warmup.yaml (until 2026-12-18): "fast.yaml" below
+# means that config; today's ramps the learning rate in.
 # Issue 9, goal 2: how often does fast.yaml train a crash-locked drone? Three of the 21
 # goal-2 trials did (2 drones seed 1, 5 drones seed 2, 2 targets seed 1), none of the five
 # 3 x 3 seeds. More seeds of the 2-drone point (seeds 0-2 are fig7_team_size.yaml's trials,
@@ -10,7 +12,7 @@
 #   dronesearch sweep configs/sweeps/issue9_lock_rate.yaml --workers 2 --only 'n_drones=2__seed=[345678]'
 name: issue9_lock_rate
 description: "fast.yaml at 2 drones over more seeds: how often a drone crash-locks"
-base: ../fast.yaml
+base: ../ablations/fast_no_warmup.yaml
 grid:
   world.n_drones: [2]
 overrides:

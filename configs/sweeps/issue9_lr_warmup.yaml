@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_no_warmup.yaml (until 2026-12-18): "fast.yaml" below
+# means that config; today's ramps the learning rate in.
 # Issue 9, goal 2: does ramping the learning rate in keep a drone from crash-locking?
 # fast.yaml's lock forms within the first million world-steps (docs/REPRODUCTION.md "The
 # crash-locked drone"), while the rate is at its largest and the critic knows nothing yet;
@@ -13,7 +15,7 @@
 #   dronesearch sweep configs/sweeps/issue9_lr_warmup.yaml --workers 2 --only '*seed=[0-9]' --only '*seed=1[0-9]'
 name: issue9_lr_warmup
 description: "fast.yaml at 2 drones with the learning rate ramped in over 15% of the budget"
-base: ../fast.yaml
+base: ../ablations/fast_no_warmup.yaml
 grid:
   learner.learning_rate_warmup_fraction: [0.15]
 overrides:

@@ -10,7 +10,7 @@
 #   dronesearch sweep configs/sweeps/issue9_lr_warmup_3x3.yaml --workers 2
 name: issue9_lr_warmup_3x3
 description: "fast.yaml (3 x 3) with the learning rate ramped in over 15% of the budget"
-base: ../fast.yaml
+base: ../ablations/fast_no_warmup.yaml
 grid:
   learner.learning_rate_warmup_fraction: [0.15]
 seeds: [0, 1, 2, 3, 4]

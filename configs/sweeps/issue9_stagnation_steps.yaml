@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_no_warmup.yaml (until 2026-12-18): "today's fast.yaml"
+# below means that config; today's ramps the learning rate in.
 # Issue 9: the wall-inset memory with the `stagnation` feature saturating at 100 steps
 # (configs/sweeps/issue9_stagnation.yaml) scores 2649.4 +- 4.1 greedy over seeds 0-4, 0.6
 # short of the goal's 2650. What it still loses against the sweep (2665.9 in 113.8 steps) is
@@ -17,7 +19,7 @@
 #   dronesearch sweep configs/sweeps/issue9_stagnation_steps.yaml --workers 2 --only 'stagnation_steps=200__*'
 name: issue9_stagnation_steps
 description: "fast.yaml with the stagnation feature saturating after 50 or 200 idle steps"
-base: ../fast.yaml
+base: ../ablations/fast_no_warmup.yaml
 grid:
   world.observation.stagnation_steps: [50, 200]
 seeds: [0, 1, 2, 3, 4]

@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_no_warmup.yaml (until 2026-12-18): "today's fast.yaml"
+# below means that config; today's ramps the learning rate in.
 # Issue 9, goal 2: the crash-locked drone (docs/REPRODUCTION.md "Goal 2 with today's
 # fast.yaml"). configs/variants/fast_train_fence.yaml trains in a fenced world where a move
 # into the fence costs a crash's 500 but the drone flies on, and is evaluated in the paper's

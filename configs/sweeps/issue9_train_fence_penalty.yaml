@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_no_warmup.yaml (until 2026-12-18): "fast.yaml" below
+# means that config; today's ramps the learning rate in.
 # Issue 9, goal 2: configs/variants/fast_train_fence.yaml undoes the crash-locked drone, but
 # its 3 x 3 point falls to 2629.7 over five seeds (issue9_train_fence.yaml). In its first
 # million world-steps a drone can pay the fence's 500 many times per episode (training

@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_no_warmup.yaml (until 2026-12-18): "today's fast.yaml"
+# below means that config; today's ramps the learning rate in.
 # Independent learners (the paper's DA2C: one model per drone) against parameter sharing
 # (one model for all drones), both with today's configs/fast.yaml: 3 drones, 3 targets, 6 M
 # world-steps, 500 evaluation episodes. The independent arm trains the same runs as seeds 0-2
@@ -12,7 +14,7 @@
 #   dronesearch sweep configs/sweeps/sharing.yaml --workers 2
 name: sharing
 description: "Independent models per drone (DA2C) vs one shared model"
-base: ../fast.yaml
+base: ../ablations/fast_no_warmup.yaml
 grid:
   learner.sharing: [independent, shared]
 overrides:

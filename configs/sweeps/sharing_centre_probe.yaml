@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_no_warmup.yaml (until 2026-12-18): "today's fast.yaml"
+# below means that config; today's ramps the learning rate in.
 # Independent learners (the paper's DA2C: one model per drone) against parameter sharing
 # (one model for all drones). 3 drones, 3 targets, fast settings, 500 evaluation episodes.
 # This file trains the fast config of 2026-12-15 (ablations/fast_centre_probe.yaml; the

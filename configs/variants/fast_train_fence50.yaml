@@ -1,3 +1,5 @@
+# Written when fast.yaml was ablations/fast_no_warmup.yaml (until 2026-12-18): "fast.yaml" below
+# means that config; today's ramps the learning rate in.
 # A labelled variant of configs/fast.yaml: configs/variants/fast_train_fence.yaml (trained in
 # a fenced world, evaluated in the paper's world) with a fence penalty of 50 instead of a
 # crash's 500. A training-time change of the world and its reward, so it is reported as a

@@ -1,0 +1,84 @@
+# The headline configs/fast.yaml from 2026-12-16 until 2026-12-18, kept so that the sweeps and
+# tables measured with it still reproduce: greedy 2653.6 +- 8.0 over seeds 0-4
+# (configs/sweeps/issue9_stagnation_steps.yaml), but about one seed in ten trains a drone
+# into a crash it never unlearns (docs/REPRODUCTION.md "The crash-locked drone"). Today's
+# fast.yaml is this config with the learning rate ramped in over the first 15% of the budget
+# (learner.learning_rate_warmup_fraction: 0.15), which kept every drone of 46 trials out of
+# that lock. This file must stay as measured.
+#
+# The paper's method (DA2C: an independent SB3 A2C per drone, separate 200-100 ReLU actor and
+# critic) in the paper's world, with what makes it learn well and fast on a CPU:
+# - 64 parallel worlds stepped in lockstep (each drone's model sees 64 x 32 samples per update:
+#   2.7x the throughput of 16 worlds and steadier gradients);
+# - training rewards x 0.01 (reported team returns stay in the paper's units): with raw
+#   rewards (+900 per target, -500 per crash) the critic cannot fit returns in the thousands
+#   and the drones collapse into turning in place (see docs/LOCKSTEP.md);
+# - the learner settings of the issue-9 study (configs/studies/fast_a2c.yaml, trial 2 of 22,
+#   docs/REPRODUCTION.md): learning rate 2.88e-3 decaying linearly to 0 over the budget,
+#   entropy weight 0.0128, GAE lambda 0.98, normalised advantages (the paper: lr 1e-4,
+#   entropy 0.001, no GAE), with the entropy weight decaying linearly to 0 over the budget
+#   (a sharp policy at the end: with a constant weight some seeds' greedy teams fall far
+#   behind their sampled ones, configs/ablations/fast_constant_entropy.yaml);
+# - the `time` feature (battery left) and the `frontier` features (the direction and distance
+#   to the nearest cell of the drone's OWN coverage memory it has not swept yet, and the share
+#   it has swept): a drone can search closed-loop where its clock-keyed path left a gap.
+#   Own memory only: no drone sees another's (no communication), so this is still DA2C;
+#   with paper + time alone the greedy team misses a target in one episode of five
+#   (configs/ablations/fast_time_only.yaml, docs/REPRODUCTION.md);
+# - the coverage memory's edge cells probed 1 m inside the wall, and the `frontier` features
+#   pointing at that probe: a cell along a wall counts as swept only once the drone has flown
+#   close enough to see a target there (probed at its centre, the strips along the walls stay
+#   open and the drones do not go back for the targets in them:
+#   configs/ablations/fast_centre_probe.yaml, 2637.6 greedy over five seeds);
+# - the `stagnation` feature: the steps since the drone's own memory last gained a cell, / 200,
+#   capped at 1. A greedy drone whose observation repeats goes round the same loop for ever;
+#   this value grows while it does, so what it sees changes (with the inset memory alone:
+#   2588.0, configs/ablations/fast_wall_inset.yaml; saturating at 100 steps: 2649.4, at 50:
+#   2616.5 on seed 0). Own memory only: still DA2C;
+# - a budget of 6 M world-steps (256-262 s of training for the centre-probe config on the
+#   machine of docs/REPRODUCTION.md's tables; this config costs the same per world-step).
+# Greedy 2653.6 +- 8.0 over seeds 0-4, every seed 2641.6-2661.2, no crash
+# (configs/sweeps/issue9_stagnation_steps.yaml --only 'stagnation_steps=200__*').
+name: fast_no_warmup
+seed: 0
+world:
+  area_width_m: 60.0
+  area_height_m: 45.0
+  max_steps: 900
+  n_drones: 3
+  n_targets: 3
+  start: corner
+  observation:
+    features: [paper, time, frontier, stagnation]
+    coverage_probe: wall
+    coverage_wall_inset_m: 1.0
+    frontier_target: probe
+    stagnation_steps: 200
+learner:
+  algo: A2C
+  sharing: independent
+  learning_rate: 2.88e-3
+  learning_rate_schedule: linear
+  learning_rate_final_fraction: 0.0
+  n_steps: 32
+  gamma: 0.99
+  gae_lambda: 0.98
+  ent_coef: 0.0128
+  ent_coef_final: 0.0
+  vf_coef: 1.0
+  max_grad_norm: 0.5
+  normalize_advantage: true
+  optimizer: null           # null: RMSprop (use_rms_prop's default); adam | sgd
+  reward_scale: 0.01
+  normalize_reward: false
+  policy_kwargs:
+    net_arch: {pi: [200, 100], vf: [200, 100]}
+    activation_fn: relu
+train:
+  n_worlds: 64
+  total_episodes: null
+  # A step budget, not a wall-clock one, so that a config and seed give the same run on any
+  # machine (the learning rate schedule also runs over it).
+  total_steps: 6000000
+  torch_threads: 1
+  final_eval_episodes: 300
