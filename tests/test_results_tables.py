@@ -55,6 +55,42 @@ COMMANDS = {
         "--seeds",
         *[str(s) for s in range(5)],
     ],
+    "today's fast.yaml (the ramp), team size": [
+        "docs/goal2/crash_lock/lr_warmup_goal2.csv",
+        "world.n_drones",
+        "--where",
+        "world.n_targets=3",
+        "--extra",
+        "2=docs/goal2/crash_lock/lr_warmup.csv",
+        "--extra",
+        "3=docs/goal2/crash_lock/lr_warmup_3x3.csv",
+    ],
+    "today's fast.yaml (the ramp), targets": [
+        "docs/goal2/crash_lock/lr_warmup_goal2.csv",
+        "world.n_targets",
+        "--where",
+        "world.n_drones=3",
+        "--extra",
+        "3=docs/goal2/crash_lock/lr_warmup_3x3.csv",
+    ],
+    "today's fast.yaml (the ramp), team size, sampled": [
+        "docs/goal2/crash_lock/lr_warmup_goal2_sampled.csv",
+        "world.n_drones",
+        "--where",
+        "world.n_targets=3",
+        "--extra",
+        "2=docs/goal2/crash_lock/lr_warmup_sampled.csv",
+        "--extra",
+        "3=docs/goal2/crash_lock/lr_warmup_3x3_sampled.csv",
+    ],
+    "today's fast.yaml (the ramp), targets, sampled": [
+        "docs/goal2/crash_lock/lr_warmup_goal2_sampled.csv",
+        "world.n_targets",
+        "--where",
+        "world.n_drones=3",
+        "--extra",
+        "3=docs/goal2/crash_lock/lr_warmup_3x3_sampled.csv",
+    ],
 }
 ROWS = {"learning rate warm-up, 2 drones, 20 seeds": 1, "learning rate warm-up, 3 x 3, 5 seeds": 1}
 """Rows of a table other than the five grid points of goal 2."""
