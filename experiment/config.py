@@ -230,7 +230,9 @@ def resolve_base(base: str, named_in: Path) -> Path:
     """
     base_path = Path(base) if Path(base).is_absolute() else named_in.parent / base
     if base_path.is_dir():
-        raise ConfigError(f"{named_in}: base: {base!r} is a folder, not a config file ({base_path})")
+        raise ConfigError(
+            f"{named_in}: base: {base!r} is a folder, not a config file ({base_path})"
+        )
     if not base_path.is_file():
         hint = ""
         if Path(base).is_file():

@@ -182,11 +182,11 @@ def torch_cpu_capability() -> str | None:
 
 
 def numpy_cpu_level() -> str | None:
-    """The SIMD target of numpy's float32 ``sin`` kernel here (``X86_V3`` is AVX2, ``X86_V4``
-    AVX-512).
+    """The SIMD target of numpy's float32 ``sin`` kernel here (``X86_V3``: AVX2).
 
-    The world's float32 trigonometry rounds differently per target, so a seed's world differs
-    in the last bits between machines whose kernels differ (``tests/test_paper_world_fingerprint``).
+    ``X86_V4`` is AVX-512. The world's float32 trigonometry rounds differently per target, so
+    a seed's world differs in the last bits between machines whose kernels differ
+    (``tests/test_paper_world_fingerprint``).
     Read through numpy's public ``numpy.lib.introspect.opt_func_info``, which names the kernel
     a function dispatches to (``baseline(X86_V2)`` when none above the build's baseline runs);
     None where numpy reports none.
