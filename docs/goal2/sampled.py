@@ -24,21 +24,22 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from table import SAMPLED_COLUMN  # docs/goal2/table.py, beside this script
+
+from dronesearch.sweeps.layout import RESULT_FILE, RUN_DIR, SUMMARY_JSON, TRIALS_DIR
 from dronesearch.sweeps.report import summary_row
 
-SAMPLED_COLUMN = "eval.learned.sampled"
-"""The column that marks a row's learned returns as sampled (docs/goal2/table.py reads it)."""
-SAMPLED = Path("run") / "eval_sampled" / "eval.json"
+SAMPLED = Path(RUN_DIR) / "eval_sampled" / "eval.json"
 """Where a trial's sampled evaluation is, under its trial folder."""
 
 
 def sampled_rows(sweep_dir: Path) -> list[dict[str, Any]]:
     """The summary rows of ``sweep_dir``'s finished trials that have a sampled evaluation."""
-    summary = json.loads((sweep_dir / "summary.json").read_text())
+    summary = json.loads((sweep_dir / SUMMARY_JSON).read_text())
     keys: list[str] = summary["grid"]
     rows = []
-    for trial in sorted((sweep_dir / "trials").iterdir()):
-        result_file = trial / "result.json"
+    for trial in sorted((sweep_dir / TRIALS_DIR).iterdir()):
+        result_file = trial / RESULT_FILE
         if not result_file.is_file():
             continue
         result = json.loads(result_file.read_text())
