@@ -100,7 +100,12 @@ class ObservationConfig(_Strict):
     centre``)."""
     stagnation_steps: int = Field(100, ge=1, le=1_000_000)
     """The ``stagnation`` feature, steps since the drone's own memory last gained a cell,
-    is divided by this and capped at 1."""
+    is divided by this and capped at 1 (or wrapped, ``stagnation_wrap``)."""
+    stagnation_wrap: bool = False
+    """``true``: the ``stagnation`` count wraps round (steps modulo ``stagnation_steps``, over
+    it, a saw-tooth in [0, 1)) instead of staying at 1. A drone that stopped sweeping sees
+    the value saturate and its observation repeat again (a greedy drone parked, turning its
+    camera, turns for ever); wrapped, the value keeps changing."""
     wall_distance_cap_m: float = Field(10.0, gt=0.0, le=10_000.0)
     """Wall distances are capped at this many metres and divided by it."""
 

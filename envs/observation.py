@@ -38,10 +38,11 @@ direction and the yaw are both in the observation already, but turning toward th
 needs their cross product, which a ReLU network has to learn; this hands it over.
 ``stagnation`` adds ``steps_since_new_cell`` (in [0, 1]): the steps since this drone's own
 memory last gained a cell (0 on the step it does, and at the start), over
-``observation.stagnation_steps``, capped at 1. A deterministic policy whose observation
-repeats goes round the same loop for ever; this value grows while a drone goes round
-without sweeping anything new, so what it sees changes and it can learn to leave (it keeps
-counting once the drone has swept every cell).
+``observation.stagnation_steps``, capped at 1 (or with ``observation.stagnation_wrap``
+wrapped round: the count modulo ``stagnation_steps``, over it). A deterministic policy whose
+observation repeats goes round the same loop for ever; this value grows while a drone goes
+round without sweeping anything new, so what it sees changes and it can learn to leave (it
+keeps counting once the drone has swept every cell).
 ``wind`` adds ``wind_east`` and ``wind_north`` in [-2, 2]: the wind blowing in the drone's
 world on the last step (``world.wind``: mean plus gust, m/s) / commanded speed, clipped; 0
 without wind. The test ``tests/test_observation.py`` checks this table against the code.
@@ -210,6 +211,8 @@ class ObservationBuilder:
         self.inv_speed = np.float32(1.0 / cfg.speed_mps)
         self.per_target = np.full(cfg.n_targets, 1.0 / cfg.n_targets)
         self.inv_stagnation = np.float32(1.0 / cfg.observation.stagnation_steps)
+        self.stagnation_wrap = cfg.observation.stagnation_wrap
+        self.stagnation_steps = cfg.observation.stagnation_steps
         self.zero, self.two = np.float32(0), np.float32(2)  # numpy scalars are cheaper in ufuncs
         self.paper_only = cfg.observation.features == ["paper"]
         self.reads_frontier = not {"frontier", "frontier_bearing"}.isdisjoint(
@@ -262,7 +265,10 @@ class ObservationBuilder:
                 i += len(BEARING_FEATURES)
             elif group == "stagnation":
                 assert world.steps_since_new_cell is not None
-                since = world.steps_since_new_cell[sel] * self.inv_stagnation
+                steps = world.steps_since_new_cell[sel]
+                if self.stagnation_wrap:
+                    steps = steps % self.stagnation_steps
+                since = steps * self.inv_stagnation
                 np.minimum(since, 1, out=out[..., i])
                 i += 1
             elif group == "wind":  # the same for every drone of a world

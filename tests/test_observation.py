@@ -176,12 +176,13 @@ def test_frontier_bearing_alone_reads_the_memory_itself():
     assert np.array_equal(build_observations(w), np.concatenate([o[..., :12], o[..., 16:]], -1))
 
 
-def test_stagnation_counts_the_steps_since_the_drones_memory_last_grew():
+@pytest.mark.parametrize("wrap", [False, True])
+def test_stagnation_counts_the_steps_since_the_drones_memory_last_grew(wrap: bool):
     """Against a recount from the memory itself: a looking drone whose swept cells did not
-    grow adds a step, one whose did is at 0, a world that ends starts again at 0."""
-    cfg = WorldConfig(
-        max_steps=40, observation={"features": ["paper", "stagnation"], "stagnation_steps": 8}
-    )
+    grow adds a step, one whose did is at 0, a world that ends starts again at 0. The
+    feature is the count over 8, capped at 1, or wrapped: the count modulo 8, over 8."""
+    observation = {"features": ["paper", "stagnation"], "stagnation_steps": 8}
+    cfg = WorldConfig(max_steps=40, observation={**observation, "stagnation_wrap": wrap})
     w = BatchedSearchWorld(cfg, 6, seed=4)
     i = feature_index(cfg, "steps_since_new_cell")
     assert observation_layout(cfg)[i].low == 0 and observation_layout(cfg)[i].high == 1
@@ -198,7 +199,8 @@ def test_stagnation_counts_the_steps_since_the_drones_memory_last_grew():
         expected = np.where(grew, 0.0, expected + looking)
         expected[res.terminated | res.truncated] = 0.0  # the world reset: a new episode
         assert np.array_equal(w.steps_since_new_cell, expected)
-        assert np.array_equal(res.obs[..., i], np.minimum(expected / 8, 1).astype(np.float32))
+        seen = (expected % 8) / 8 if wrap else np.minimum(expected / 8, 1)
+        assert np.array_equal(res.obs[..., i], seen.astype(np.float32))
         grew_some |= bool(grew.any())
         stalled_long |= bool((expected > 8).any())
     assert grew_some and stalled_long  # both cases were exercised
