@@ -4,7 +4,9 @@ Plays a trained team's greedy policy on --worlds episodes at once (seed --seed) 
 first --show episodes that end with a target unfound, prints where each drone is, the point
 its own ``frontier`` features point at and how far, the share of its memory it has swept,
 its camera yaw and its last --last actions (N, E, S, W: moves; l, r: turn the camera left,
-right). A loop shows as a repeating action string; a spin as ``rrrr...``.
+right). A loop shows as a repeating action string; a spin as ``rrrr...``. A last line counts
+the misses in which some drone is *parked*: it only turned its camera in its last --last
+steps (with ``--show 0``, that line alone).
 
     python docs/issue9_tail/loops.py RUN_DIR [--worlds 100] [--seed 1000] [--show 4]
 
@@ -53,6 +55,8 @@ def main() -> None:
     diag = float(np.hypot(cfg.area_width_m, cfg.area_height_m))
     missed = np.nonzero((~world.found).any(axis=1))[0]
     print(f"{missed.size} of {args.worlds} episodes miss a target")
+    tail = np.stack(actions[-args.last :])  # (last, worlds, drones)
+    parked = (tail >= ACTION_NAMES.index("yaw_left")).all(axis=0)[missed]  # (missed, drones)
     for b in missed[: args.show]:
         left = np.round(world.targets[b][~world.found[b]], 1).tolist()
         print(f"episode {b}: targets left {left}")
@@ -67,6 +71,11 @@ def main() -> None:
                 f"{np.round(aim, 1).tolist()} ({dist:.1f} m), swept "
                 f"{float(o[index['swept_fraction']]):.0%}, yaw (cos, sin) {yaw}, last {last}"
             )
+    print(
+        f"parked (only turning the camera in the last {args.last} steps): a drone in "
+        f"{int(parked.any(axis=1).sum())} of {missed.size} misses, "
+        f"{int(parked.sum())} of {parked.size} drones"
+    )
 
 
 if __name__ == "__main__":
