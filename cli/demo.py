@@ -1,7 +1,9 @@
 """``dronesearch demo``: the README's main job, end to end in a few minutes.
 
-1. trains ``configs/fast.yaml`` (independent A2C per drone, 64 worlds) for its budget
-   (6 M world-steps, under 5 minutes here), or ``--steps``;
+1. trains ``configs/fast.yaml`` (independent A2C per drone, 64 worlds) for 4.5 M world-steps,
+   3/4 of the config's 6 M, or ``--steps``: the whole demo then takes under 5 minutes on a
+   2-core machine, and its learning-rate and entropy schedules run over that shorter budget
+   (sampled, 2637.1 against the sweep's 2665.0, docs/REPRODUCTION.md);
 2. evaluates the trained team against the random, wall-avoiding and sweep baselines on the
    same paired episodes and prints the table (beside the paper's figures). The learned team
    samples its actions here: at this budget its sampled policy scored as well as or better
@@ -26,6 +28,8 @@ from dronesearch.experiment import rundir
 from dronesearch.experiment.errors import UserError
 
 FAST_CONFIG = Path(__file__).resolve().parents[1] / "configs" / "fast.yaml"
+DEMO_STEPS = 4_500_000
+"""The demo's training budget: 3/4 of ``fast.yaml``'s, so the whole demo fits in 5 minutes."""
 
 
 def build_parser(prog: str) -> argparse.ArgumentParser:
@@ -36,8 +40,8 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     parser.add_argument(
         "--steps",
         type=bounded_int(1, 10**10),
-        default=None,
-        help="training budget in world-steps (default: the config's train.total_steps)",
+        default=DEMO_STEPS,
+        help="training budget in world-steps, whatever the config's (default: %(default)s)",
     )
     parser.add_argument(
         "--episodes",
@@ -67,8 +71,7 @@ def main(argv: list[str], prog: str = "dronesearch demo") -> int:
         "--set",
         "train.final_eval_episodes=0",
     ]
-    if args.steps is not None:
-        train_args += ["--set", f"train.total_steps={args.steps}"]
+    train_args += ["--set", f"train.total_steps={args.steps}"]
     if args.no_progress:
         train_args.append("--no-progress")
     _run("train", train_args)

@@ -55,6 +55,18 @@ COMMANDS = {
         "--seeds",
         *[str(s) for s in range(5)],
     ],
+    "goal 1, one seed at a time": [
+        "docs/issue9_tail/goal1_alone.csv",
+        "train.total_steps",
+        "--seeds",
+        *[str(s) for s in range(5)],
+    ],
+    "128 worlds x 16-step rollouts, 3 x 3": [
+        "docs/issue9_tail/issue9_worlds128.csv",
+        "train.n_worlds",
+        "--seeds",
+        *[str(s) for s in range(5)],
+    ],
     "today's fast.yaml (the ramp), team size": [
         "docs/goal2/crash_lock/lr_warmup_goal2.csv",
         "world.n_drones",
@@ -92,7 +104,12 @@ COMMANDS = {
         "3=docs/goal2/crash_lock/lr_warmup_3x3_sampled.csv",
     ],
 }
-ROWS = {"learning rate warm-up, 2 drones, 20 seeds": 1, "learning rate warm-up, 3 x 3, 5 seeds": 1}
+ROWS = {
+    "learning rate warm-up, 2 drones, 20 seeds": 1,
+    "learning rate warm-up, 3 x 3, 5 seeds": 1,
+    "goal 1, one seed at a time": 1,
+    "128 worlds x 16-step rollouts, 3 x 3": 1,
+}
 """Rows of a table other than the five grid points of goal 2."""
 
 
