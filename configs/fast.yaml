@@ -33,10 +33,11 @@
 #   million world-steps, while the rate is at its largest and the critic knows nothing yet;
 #   with the ramp no drone of 46 trials locked (docs/REPRODUCTION.md "Ramping the learning
 #   rate in"). Plain DA2C: only the schedule changes;
-# - a budget of 6 M world-steps (256-262 s of training for the centre-probe config on the
-#   machine of docs/REPRODUCTION.md's tables; this config costs the same per world-step).
+# - a budget of 6 M world-steps: 286-294 s of training per seed, one at a time, on a 2-core
+#   AMD EPYC machine (configs/sweeps/goal1_alone.yaml; `dronesearch demo` trains 4.5 M).
 # Greedy 2650.1 +- 11.9 over seeds 0-4, every seed 2636.6-2663.2, no crash
-# (configs/sweeps/issue9_lr_warmup_3x3.yaml); without the ramp 2653.6 +- 8.0. At every team
+# (configs/sweeps/goal1_alone.yaml, the same runs as issue9_lr_warmup_3x3.yaml); without the
+# ramp 2653.6 +- 8.0. At every team
 # size 2-6 and target count 2-6 (configs/sweeps/issue9_lr_warmup_goal2.yaml, 3 seeds), learned /
 # sweep greedy 96.6-99.6% (4 and 5 drones below 98%), sampling the actions 98.9-99.6%.
 name: fast
