@@ -17,7 +17,7 @@ name: issue9_stagnation_wrap
 description: "fast.yaml with the stagnation count wrapped round instead of saturating"
 base: ../fast.yaml
 grid:
-  world.n_drones: [3, 4, 5]
+  world.n_drones: [2, 3, 4, 5, 6]
 overrides:
   world.observation.stagnation_wrap: true
 seeds: [0, 1, 2, 3, 4]
