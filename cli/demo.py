@@ -1,13 +1,13 @@
 """``dronesearch demo``: the README's main job, end to end in a few minutes.
 
 1. trains ``configs/fast.yaml`` (independent A2C per drone, 64 worlds) for 4.5 M world-steps,
-   3/4 of the config's 6 M, or ``--steps``: the whole demo then takes under 5 minutes on a
-   2-core machine, and its learning-rate and entropy schedules run over that shorter budget
-   (sampled, 2637.1 against the sweep's 2665.0, docs/REPRODUCTION.md);
+   3/4 of the config's 6 M, or ``--steps``: the whole demo took 3 min 56 s on the 2-core
+   machine of docs/REPRODUCTION.md's ``make demo``, and the config's learning-rate and
+   entropy schedules run over that shorter budget (sampled, 2637.1 against the sweep's
+   2665.0). Another ``--config`` trains for its own budget unless ``--steps`` is given;
 2. evaluates the trained team against the random, wall-avoiding and sweep baselines on the
    same paired episodes and prints the table (beside the paper's figures). The learned team
-   samples its actions here: at this budget its sampled policy scored as well as or better
-   than its greedy one on 2 of 3 seeds (docs/REPRODUCTION.md);
+   samples its actions here, as it was trained to act;
 3. plots the training curve (as the paper's Fig. 5) and renders one episode of the learned
    team as a GIF.
 
@@ -29,7 +29,7 @@ from dronesearch.experiment.errors import UserError
 
 FAST_CONFIG = Path(__file__).resolve().parents[1] / "configs" / "fast.yaml"
 DEMO_STEPS = 4_500_000
-"""The demo's training budget: 3/4 of ``fast.yaml``'s, so the whole demo fits in 5 minutes."""
+"""The demo's training budget for ``fast.yaml``: 3/4 of the config's, for a demo of minutes."""
 
 
 def build_parser(prog: str) -> argparse.ArgumentParser:
@@ -40,8 +40,9 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     parser.add_argument(
         "--steps",
         type=bounded_int(1, 10**10),
-        default=DEMO_STEPS,
-        help="training budget in world-steps, whatever the config's (default: %(default)s)",
+        default=None,
+        help=f"training budget in world-steps (default: {DEMO_STEPS} for the bundled "
+        "fast.yaml, else the config's own budget)",
     )
     parser.add_argument(
         "--episodes",
@@ -71,7 +72,11 @@ def main(argv: list[str], prog: str = "dronesearch demo") -> int:
         "--set",
         "train.final_eval_episodes=0",
     ]
-    train_args += ["--set", f"train.total_steps={args.steps}"]
+    steps = args.steps
+    if steps is None and args.config.resolve() == FAST_CONFIG:
+        steps = DEMO_STEPS
+    if steps is not None:
+        train_args += ["--set", f"train.total_steps={steps}"]
     if args.no_progress:
         train_args.append("--no-progress")
     _run("train", train_args)

@@ -181,8 +181,8 @@ def test_stagnation_counts_the_steps_since_the_drones_memory_last_grew(wrap: boo
     """Against a recount from the memory itself: a looking drone whose swept cells did not
     grow adds a step, one whose did is at 0, a world that ends starts again at 0. The
     feature is the count over 8, capped at 1, or wrapped: the count modulo 8, over 8."""
-    observation = {"features": ["paper", "stagnation"], "stagnation_steps": 8}
-    cfg = WorldConfig(max_steps=40, observation={**observation, "stagnation_wrap": wrap})
+    obs_cfg = {"features": ["paper", "stagnation"], "stagnation_steps": 8}
+    cfg = WorldConfig(max_steps=40, observation={**obs_cfg, "stagnation_wrap": wrap})
     w = BatchedSearchWorld(cfg, 6, seed=4)
     i = feature_index(cfg, "steps_since_new_cell")
     assert observation_layout(cfg)[i].low == 0 and observation_layout(cfg)[i].high == 1

@@ -199,3 +199,33 @@ def test_demo_bad_budget_is_a_user_error(tmp_path):
     proc = demo("--steps", "0", "--out", str(tmp_path / "d"), cwd=tmp_path)
     assert proc.returncode == 2
     assert "--steps" in proc.stderr and "Traceback" not in proc.stderr
+
+
+@pytest.mark.parametrize(
+    ("args", "budget"),
+    [
+        ([], "train.total_steps=4500000"),  # the bundled fast.yaml: the demo's budget
+        (["--config", str(ROOT / "configs" / "smoke.yaml")], None),  # its own budget
+        (
+            ["--config", str(ROOT / "configs" / "smoke.yaml"), "--steps", "300"],
+            "train.total_steps=300",
+        ),
+    ],
+)
+def test_demo_trains_fast_yaml_for_the_demo_budget_and_another_config_for_its_own(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, args: list[str], budget: str | None
+) -> None:
+    from dronesearch.cli import demo as demo_cli
+
+    seen: list[list[str]] = []
+
+    def fake_train(argv: list[str], prog: str) -> int:
+        seen.append(argv)
+        return 1  # the demo stops after a failed step
+
+    monkeypatch.setitem(demo_cli.STEPS, "train", fake_train)
+    with pytest.raises(SystemExit):
+        demo_cli.main([*args, "--out", str(tmp_path / "demo")])
+    (argv,) = seen
+    steps = [a for a in argv if a.startswith("train.total_steps=")]
+    assert steps == ([] if budget is None else [budget])

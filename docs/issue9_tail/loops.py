@@ -6,7 +6,7 @@ its own ``frontier`` features point at and how far, the share of its memory it h
 its camera yaw and its last --last actions (N, E, S, W: moves; l, r: turn the camera left,
 right). A loop shows as a repeating action string; a spin as ``rrrr...``. A last line counts
 the misses in which some drone is *parked*: it only turned its camera in its last --last
-steps (with ``--show 0``, that line alone).
+steps and is still operative (with ``--show 0``, that line alone).
 
     python docs/issue9_tail/loops.py RUN_DIR [--worlds 100] [--seed 1000] [--show 4]
 
@@ -29,6 +29,14 @@ from dronesearch.eval.policies import load_team
 LETTERS = "".join("lr"[i - 4] if i >= 4 else n[0].upper() for i, n in enumerate(ACTION_NAMES))
 
 
+def _positive(text: str) -> int:
+    """An ``argparse`` type: an integer of at least 1."""
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
 def main() -> None:
     """Play the episodes, then print the end state of each drone in the first misses."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -36,7 +44,7 @@ def main() -> None:
     parser.add_argument("--worlds", type=int, default=100)
     parser.add_argument("--seed", type=int, default=1000)
     parser.add_argument("--show", type=int, default=4)
-    parser.add_argument("--last", type=int, default=24)
+    parser.add_argument("--last", type=_positive, default=24)
     args = parser.parse_args()
     torch.set_num_threads(1)
     loaded = load_team(args.run_dir)
@@ -56,7 +64,8 @@ def main() -> None:
     missed = np.nonzero((~world.found).any(axis=1))[0]
     print(f"{missed.size} of {args.worlds} episodes miss a target")
     tail = np.stack(actions[-args.last :])  # (last, worlds, drones)
-    parked = (tail >= ACTION_NAMES.index("yaw_left")).all(axis=0)[missed]  # (missed, drones)
+    turning = (tail >= ACTION_NAMES.index("yaw_left")).all(axis=0)
+    parked = (turning & world.operative)[missed]  # (missed, drones); a crashed drone is not
     for b in missed[: args.show]:
         left = np.round(world.targets[b][~world.found[b]], 1).tolist()
         print(f"episode {b}: targets left {left}")
@@ -72,7 +81,7 @@ def main() -> None:
                 f"{float(o[index['swept_fraction']]):.0%}, yaw (cos, sin) {yaw}, last {last}"
             )
     print(
-        f"parked (only turning the camera in the last {args.last} steps): a drone in "
+        f"parked (operative, only turning the camera in the last {args.last} steps): a drone in "
         f"{int(parked.any(axis=1).sum())} of {missed.size} misses, "
         f"{int(parked.sum())} of {parked.size} drones"
     )
