@@ -75,6 +75,14 @@ COMMANDS = {
         "1",
         "2",
     ],
+    "the stagnation count wrapped round, 3 x 3": [
+        "docs/goal2/stagnation_wrap/stagnation_wrap.csv",
+        "world.n_drones",
+        "--where",
+        "world.n_drones=3",
+        "--seeds",
+        *[str(s) for s in range(5)],
+    ],
     "today's fast.yaml (the ramp), team size": [
         "docs/goal2/crash_lock/lr_warmup_goal2.csv",
         "world.n_drones",
@@ -117,7 +125,8 @@ ROWS = {
     "learning rate warm-up, 3 x 3, 5 seeds": 1,
     "goal 1, one seed at a time": 1,
     "128 worlds x 16-step rollouts, 3 x 3": 1,
-    "the stagnation count wrapped round, team size": 2,
+    "the stagnation count wrapped round, team size": 3,
+    "the stagnation count wrapped round, 3 x 3": 1,
 }
 """Rows of a table other than the five grid points of goal 2."""
 
