@@ -125,7 +125,7 @@ ROWS = {
     "learning rate warm-up, 3 x 3, 5 seeds": 1,
     "goal 1, one seed at a time": 1,
     "128 worlds x 16-step rollouts, 3 x 3": 1,
-    "the stagnation count wrapped round, team size": 3,
+    "the stagnation count wrapped round, team size": 5,
     "the stagnation count wrapped round, 3 x 3": 1,
 }
 """Rows of a table other than the five grid points of goal 2."""

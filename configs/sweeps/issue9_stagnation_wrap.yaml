@@ -11,10 +11,11 @@
 # The grid: 2-6 drones, seeds 0-2 (against fast.yaml's issue9_lr_warmup_goal2.yaml), and 3 x 3
 # over seeds 0-4 (against goal 1's goal1_alone.yaml); the same config otherwise. The target
 # counts are issue9_stagnation_wrap_targets.yaml.
-# Result so far (docs/REPRODUCTION.md "Why greedy teams miss a target: parked drones"; summary
-# docs/goal2/stagnation_wrap/stagnation_wrap.csv): greedy 98.5% and 98.6% of the sweep at 4 and
-# 5 drones (fast.yaml: 96.6%, 97.3%), but at 3 x 3 2638.6 +- 28.9 over seeds 0-4, seed 1 at
-# 2587.8: goal 1 missed, so not fast.yaml.
+# Result (docs/REPRODUCTION.md "Why greedy teams miss a target: parked drones"; summary
+# docs/goal2/stagnation_wrap/stagnation_wrap.csv): learned / sweep greedy at 2-6 drones 99.0%,
+# 98.7%, 98.5%, 98.6%, 97.3% (fast.yaml: 99.3%, 99.3%, 96.6%, 97.3%, 98.1%): 4 and 5 drones
+# within 2%, 6 drones not; at 3 x 3 2638.6 +- 28.9 over seeds 0-4, seed 1 at 2587.8: goal 1
+# missed, so not fast.yaml.
 # Expected runtime on 2 cores (--workers 2): 5-8 minutes per trial, two side by side.
 #   dronesearch sweep configs/sweeps/issue9_stagnation_wrap.yaml --workers 2 \
 #     --only 'n_drones=[2456]__seed=[012]' --only 'n_drones=3__*'
