@@ -21,20 +21,13 @@ import argparse
 import numpy as np
 import torch
 
+from dronesearch.cli.args import bounded_int
 from dronesearch.envs.actions import ACTION_NAMES
 from dronesearch.envs.core import BatchedSearchWorld
 from dronesearch.envs.observation import observation_layout
 from dronesearch.eval.policies import load_team
 
 LETTERS = "".join("lr"[i - 4] if i >= 4 else n[0].upper() for i, n in enumerate(ACTION_NAMES))
-
-
-def _positive(text: str) -> int:
-    """An ``argparse`` type: an integer of at least 1."""
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
-    return value
 
 
 def main() -> None:
@@ -44,7 +37,7 @@ def main() -> None:
     parser.add_argument("--worlds", type=int, default=100)
     parser.add_argument("--seed", type=int, default=1000)
     parser.add_argument("--show", type=int, default=4)
-    parser.add_argument("--last", type=_positive, default=24)
+    parser.add_argument("--last", type=bounded_int(1, 10**6), default=24)
     args = parser.parse_args()
     torch.set_num_threads(1)
     loaded = load_team(args.run_dir)
