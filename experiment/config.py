@@ -60,6 +60,14 @@ class ExperimentConfig(BaseModel):
     eval: EvalConfig = Field(default_factory=EvalConfig)
 
     @model_validator(mode="after")
+    def _budget_for_the_team(self) -> ExperimentConfig:
+        # First of the validators: those below read the resolved budget.
+        budget = self.train.total_steps_by_team_size.get(self.world.n_drones)
+        if budget is not None:
+            self.train.total_steps = budget
+        return self
+
+    @model_validator(mode="after")
     def _teammates_fit_the_team(self) -> ExperimentConfig:
         n = self.world.n_drones
         bad = sorted(d for d in self.train.teammates if not 0 <= d < n)

@@ -29,6 +29,12 @@ class TrainConfig(BaseModel):
     """Stop after this many finished episodes over all worlds (the paper: 500)."""
     total_steps: int | None = Field(None, ge=1, le=10**12)
     """Stop after this many joint steps of all worlds (world-steps = ticks x n_worlds)."""
+    total_steps_by_team_size: dict[
+        Annotated[int, Field(ge=1, le=64)], Annotated[int, Field(ge=1, le=10**12)]
+    ] = Field(default_factory=dict)
+    """A step budget that grows with the team, e.g. ``{4: 8000000, 5: 10000000}``: when
+    ``world.n_drones`` is a key, its value replaces ``total_steps`` (and the schedules run
+    over it). A larger team has more of the area's late, rare states to learn per drone."""
     time_budget_s: float | None = Field(None, gt=0.0)
     """Stop after this much wall time."""
     checkpoint_every_steps: int = Field(100_000, ge=1, le=10**12)

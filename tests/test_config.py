@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from dronesearch.envs.config import WorldConfig
-from dronesearch.experiment.config import diff_key_paths, load_config
+from dronesearch.experiment.config import ExperimentConfig, diff_key_paths, load_config
 from dronesearch.experiment.errors import ConfigError, UserError
 
 
@@ -331,3 +331,35 @@ def test_learning_rate_warmup_needs_a_step_budget_and_a_share_below_one():
         load_config(None, ["learner.learning_rate_warmup_fraction=1", "train.total_steps=100"])
     cfg = load_config(None, ["learner.learning_rate_warmup_fraction=0.2", "train.total_steps=100"])
     assert cfg.learner.learning_rate_warmup_fraction == 0.2
+
+
+def test_a_budget_by_team_size_replaces_total_steps_for_that_team_only():
+    budgets = "train.total_steps_by_team_size={4: 8000000, 5: 10000000}"
+    three = load_config(None, [budgets, "train.total_steps=6000000"])
+    assert three.train.total_steps == 6_000_000  # not a key: the config's own budget
+    five = load_config(None, [budgets, "train.total_steps=6000000", "world.n_drones=5"])
+    assert five.train.total_steps == 10_000_000
+    # The resolved config (what a run folder keeps) loads to the same budget.
+    again = ExperimentConfig.model_validate(five.to_dict())
+    assert again.train.total_steps == 10_000_000
+    # It is a step budget, so the warm-up (a share of it) may rely on it alone.
+    warm = load_config(
+        None,
+        [budgets, "world.n_drones=4", "learner.learning_rate_warmup_fraction=0.1"],
+    )
+    assert warm.train.total_steps == 8_000_000
+
+
+@pytest.mark.parametrize(
+    ("value", "fragments"),
+    [
+        ("{0: 100}", ["train.total_steps_by_team_size", "greater than or equal to 1"]),
+        ("{4: 0}", ["train.total_steps_by_team_size.4", "greater than or equal to 1"]),
+        ("{4: many}", ["train.total_steps_by_team_size.4", "'many'"]),
+    ],
+)
+def test_a_bad_budget_by_team_size_names_its_key_path(value, fragments):
+    with pytest.raises(ConfigError) as err:
+        load_config(None, [f"train.total_steps_by_team_size={value}"])
+    for fragment in fragments:
+        assert fragment in str(err.value), (fragment, str(err.value))
