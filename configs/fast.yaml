@@ -34,12 +34,18 @@
 #   with the ramp no drone of 46 trials locked (docs/REPRODUCTION.md "Ramping the learning
 #   rate in"). Plain DA2C: only the schedule changes;
 # - a budget of 6 M world-steps: 286-294 s of training per seed, one at a time, on a 2-core
-#   AMD EPYC machine (configs/sweeps/goal1_alone.yaml; `dronesearch demo` trains 4.5 M).
+#   AMD EPYC machine (configs/sweeps/goal1_alone.yaml; `dronesearch demo` trains 4.5 M);
+# - from 4 drones on, 2 M world-steps per drone (train.total_steps_by_team_size: 8 M for 4,
+#   10 M for 5, 12 M for 6). At 6 M a greedy drone of a larger team parks (turns its camera in
+#   place) in late states that few training episodes reach, and the team misses a target:
+#   4 and 5 drones were at 96.6% and 97.3% of the scripted sweep greedy, 99.5-99.6% sampled
+#   (configs/sweeps/issue9_team_budget.yaml, docs/REPRODUCTION.md "A budget that grows with
+#   the team"). 2 and 3 drones keep 6 M.
 # Greedy 2650.1 +- 11.9 over seeds 0-4, every seed 2636.6-2663.2, no crash
 # (configs/sweeps/goal1_alone.yaml, the same runs as issue9_lr_warmup_3x3.yaml); without the
-# ramp 2653.6 +- 8.0. At every team
-# size 2-6 and target count 2-6 (configs/sweeps/issue9_lr_warmup_goal2.yaml, 3 seeds), learned /
-# sweep greedy 96.6-99.6% (4 and 5 drones below 98%), sampling the actions 98.9-99.6%.
+# ramp 2653.6 +- 8.0. At every team size 2-6 and target count 2-6, 3 seeds
+# (configs/sweeps/fig7_team_size.yaml and fig8_targets.yaml train these runs), learned / sweep
+# greedy 98.6-99.6% (5 drones the closest), sampling the actions 98.9-99.7%.
 name: fast
 seed: 0
 world:
@@ -82,5 +88,7 @@ train:
   # A step budget, not a wall-clock one, so that a config and seed give the same run on any
   # machine (the learning rate schedule also runs over it).
   total_steps: 6000000
+  # A budget that grows with the team (goal 2): a key of world.n_drones replaces total_steps.
+  total_steps_by_team_size: {4: 8000000, 5: 10000000, 6: 12000000}
   torch_threads: 1
   final_eval_episodes: 300

@@ -83,7 +83,23 @@ COMMANDS = {
         "--seeds",
         *[str(s) for s in range(5)],
     ],
-    "today's fast.yaml (the ramp), team size": [
+    "a budget that grows with the team, 4-6 drones": [
+        "docs/goal2/team_budget/team_budget.csv",
+        "world.n_drones",
+    ],
+    "a budget that grows with the team, 4-6 drones, sampled": [
+        "docs/goal2/team_budget/team_budget_sampled.csv",
+        "world.n_drones",
+    ],
+    "today's fast.yaml, team size (Fig. 7)": [
+        "docs/goal2/team_budget/team_budget.csv",
+        "world.n_drones",
+        "--extra",
+        "2=docs/goal2/crash_lock/lr_warmup.csv",
+        "--extra",
+        "3=docs/goal2/crash_lock/lr_warmup_3x3.csv",
+    ],
+    "fast.yaml at 6 M for every team size (the ramp), team size": [
         "docs/goal2/crash_lock/lr_warmup_goal2.csv",
         "world.n_drones",
         "--where",
@@ -127,6 +143,8 @@ ROWS = {
     "128 worlds x 16-step rollouts, 3 x 3": 1,
     "the stagnation count wrapped round, team size": 5,
     "the stagnation count wrapped round, 3 x 3": 1,
+    "a budget that grows with the team, 4-6 drones": 3,
+    "a budget that grows with the team, 4-6 drones, sampled": 3,
 }
 """Rows of a table other than the five grid points of goal 2."""
 

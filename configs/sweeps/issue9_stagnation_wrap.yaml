@@ -26,6 +26,8 @@ grid:
   world.n_drones: [2, 3, 4, 5, 6]
 overrides:
   world.observation.stagnation_wrap: true
+  # Measured with 6 M world-steps at every team size, before fast.yaml's budget by team size.
+  train.total_steps_by_team_size: {}
 seeds: [0, 1, 2, 3, 4]
 eval:
   episodes: 500
