@@ -61,10 +61,14 @@ class ExperimentConfig(BaseModel):
 
     @model_validator(mode="after")
     def _budget_for_the_team(self) -> ExperimentConfig:
-        # First of the validators: those below read the resolved budget.
-        budget = self.train.total_steps_by_team_size.get(self.world.n_drones)
-        if budget is not None:
-            self.train.total_steps = budget
+        # First of the validators: those below read the resolved budget. The map is then
+        # cleared, so that the resolved config (a run folder's, a sweep trial's) holds its
+        # budget in total_steps alone: a team the map does not name resolves as without it.
+        table = self.train.total_steps_by_team_size
+        if table:
+            if self.world.n_drones in table:
+                self.train.total_steps = table[self.world.n_drones]
+            self.train.total_steps_by_team_size = {}
         return self
 
     @model_validator(mode="after")
@@ -164,7 +168,31 @@ def load_config(
     source = str(path) if path is not None else "config"
     if len(chain) > 1:  # name the base files too: a bad key may be in one of them
         source += f" (over {', then '.join(str(p) for p in chain[1:])})"
-    return validate_config(data, source=source)
+    cfg = validate_config(data, source=source)
+    keys = [item.split("=", 1)[0].strip() for item in overrides or []]
+    refuse_an_ignored_budget(data, keys, source)
+    return cfg
+
+
+def refuse_an_ignored_budget(data: dict[str, Any], set_keys: list[str], source: str = "") -> None:
+    """Refuse a ``train.total_steps`` set on purpose that the team's budget would replace.
+
+    ``data`` is a valid config's data and ``set_keys`` the key paths set over its files
+    (``--set``, a sweep's grid and overrides). Where ``train.total_steps_by_team_size`` names
+    the team, an explicit ``train.total_steps`` would be ignored without a word.
+    """
+    if "train.total_steps" not in set_keys:
+        return
+    train, world = data.get("train") or {}, data.get("world") or {}
+    table = {int(k): v for k, v in (train.get("total_steps_by_team_size") or {}).items()}
+    n = int(world.get("n_drones", WorldConfig.model_fields["n_drones"].default))
+    if n in table:
+        where = f"{source}: " if source else ""
+        raise ConfigError(
+            f"{where}train.total_steps = {train.get('total_steps')} would be ignored: "
+            f"train.total_steps_by_team_size gives {n} drones {table[n]}; change it there, "
+            "or clear it (train.total_steps_by_team_size={})"
+        )
 
 
 def read_yaml(path: str | Path) -> dict[str, Any]:

@@ -43,6 +43,7 @@ from dronesearch.experiment.config import (
     ExperimentConfig,
     read_config_data,
     read_yaml,
+    refuse_an_ignored_budget,
     resolve_base,
     validate_config,
 )
@@ -211,6 +212,9 @@ def expand(spec: SweepSpec, path: Path) -> list[Trial]:
             data["seed"] = seed
             data["name"] = spec.name
             config = validate_config(data, source=f"{path}: trial {trial_id}")
+            refuse_an_ignored_budget(
+                data, [*spec.overrides, *params], source=f"{path}: trial {trial_id}"
+            )
             trials.append(Trial(trial_id=trial_id, params=params, seed=seed, config=config))
     return trials
 

@@ -337,11 +337,15 @@ def test_a_budget_by_team_size_replaces_total_steps_for_that_team_only():
     budgets = "train.total_steps_by_team_size={4: 8000000, 5: 10000000}"
     three = load_config(None, [budgets, "train.total_steps=6000000"])
     assert three.train.total_steps == 6_000_000  # not a key: the config's own budget
-    five = load_config(None, [budgets, "train.total_steps=6000000", "world.n_drones=5"])
+    five = load_config(None, [budgets, "world.n_drones=5"])
     assert five.train.total_steps == 10_000_000
-    # The resolved config (what a run folder keeps) loads to the same budget.
+    # The resolved config (what a run folder keeps) holds the budget alone, and loads to it.
+    assert five.train.total_steps_by_team_size == {} == three.train.total_steps_by_team_size
     again = ExperimentConfig.model_validate(five.to_dict())
     assert again.train.total_steps == 10_000_000
+    # A team size the map does not name resolves as without the map (old run folders and
+    # sweep trials stay current).
+    assert three == load_config(None, ["train.total_steps=6000000"])
     # It is a step budget, so the warm-up (a share of it) may rely on it alone.
     warm = load_config(
         None,
@@ -363,3 +367,19 @@ def test_a_bad_budget_by_team_size_names_its_key_path(value, fragments):
         load_config(None, [f"train.total_steps_by_team_size={value}"])
     for fragment in fragments:
         assert fragment in str(err.value), (fragment, str(err.value))
+
+
+def test_a_total_steps_set_where_the_team_budget_replaces_it_is_refused(tmp_path):
+    budgets = "train.total_steps_by_team_size={4: 8000000}"
+    with pytest.raises(ConfigError) as err:
+        load_config(None, [budgets, "world.n_drones=4", "train.total_steps=100"])
+    assert "train.total_steps = 100 would be ignored" in str(err.value)
+    assert "train.total_steps_by_team_size={}" in str(err.value)
+    # Another team size, or the map cleared, keeps the explicit budget.
+    assert load_config(None, [budgets, "train.total_steps=100"]).train.total_steps == 100
+    cleared = [budgets, "world.n_drones=4", "train.total_steps=100"]
+    cleared.append("train.total_steps_by_team_size={}")
+    assert load_config(None, cleared).train.total_steps == 100
+    # fast.yaml's own map: a 5-drone budget set by hand is refused, not silently replaced.
+    with pytest.raises(ConfigError, match="gives 5 drones 10000000"):
+        load_config("configs/fast.yaml", ["world.n_drones=5", "train.total_steps=1000000"])

@@ -175,6 +175,11 @@ def test_a_base_config_may_itself_be_based_on_another(tmp_path):
             "both in grid and overrides: world.n_drones",
         ),
         ("name: x\nbase: SMOKE\ngrid:\n  world.n_drones.x: [2]\n", "'world.n_drones' is a value"),
+        (
+            "name: x\nbase: SMOKE\noverrides:\n  train.total_steps_by_team_size: {2: 320}\n"
+            "grid:\n  train.total_steps: [100, 200]\n",
+            "train.total_steps = 100 would be ignored",
+        ),
     ],
 )
 def test_bad_sweep_files_exit_2_with_key_path(tmp_path, capsys, body, expected):
@@ -397,6 +402,21 @@ def test_paper_figure_sweeps_match_the_paper_set_up():
         for t in load_sweep(SWEEPS / "features.yaml").trials
     }
     assert feats == {("paper",), ("paper", "time"), ("paper", "time", "coverage")}
+
+
+def test_fig7_trains_the_team_budget_runs_whose_tables_the_docs_show():
+    # docs/REPRODUCTION.md's Fig. 7 rows for 4-6 drones come from issue9_team_budget.yaml's
+    # diagonal: fast.yaml's budget by team size must train the same runs (names aside).
+    fig7 = {t.trial_id: t.config for t in load_sweep(SWEEPS / "fig7_team_size.yaml").trials}
+    budget = load_sweep(SWEEPS / "issue9_team_budget.yaml").trials
+    for n, steps in [(4, 8_000_000), (5, 10_000_000), (6, 12_000_000)]:
+        for seed in (0, 1, 2):
+            (twin,) = [
+                t for t in budget if t.trial_id == f"n_drones={n}__total_steps={steps}__seed={seed}"
+            ]
+            ours = fig7[f"n_drones={n}__seed={seed}"]
+            assert ours.train.total_steps == steps
+            assert ours.model_copy(update={"name": twin.config.name}) == twin.config
 
 
 def test_iqm_over_seeds_drops_the_outlying_quarters():

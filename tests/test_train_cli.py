@@ -161,17 +161,28 @@ def test_print_config_shows_the_resolved_config_and_trains_nothing(tmp_path: Pat
     assert not (tmp_path / "runs").exists()
 
 
-def test_a_budget_by_team_size_is_said_and_trained(tmp_path: Path) -> None:
-    # The map replaces train.total_steps for a team size it names: the user is told so.
+def test_a_budget_by_team_size_is_trained_and_an_ignored_total_steps_refused(
+    tmp_path: Path,
+) -> None:
+    budgets = "train.total_steps_by_team_size={2: 320, 3: 999}"
     proc = dronesearch(
-        "train", str(SMOKE), "--out", str(tmp_path), "--set", "train.final_eval_episodes=0",
-        "--set", "train.total_steps_by_team_size={2: 320, 3: 999}",
+        "train", str(SMOKE), "--out", str(tmp_path), "--no-progress",
+        "--set", "train.final_eval_episodes=0", "--set", budgets,
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr
-    assert "budget: 320 world-steps for 2 drones (train.total_steps_by_team_size" in proc.stderr
     run = only_run(tmp_path)
-    assert load_config(run / "config.yaml").train.total_steps == 320
+    saved = load_config(run / "config.yaml")
+    assert saved.train.total_steps == 320 and saved.train.total_steps_by_team_size == {}
     assert json.loads((run / "summary.json").read_text())["world_steps"] == 320  # not 400
+    # A budget set on purpose that the map would replace is refused, saying how.
+    proc = dronesearch(
+        "train", str(SMOKE), "--out", str(tmp_path / "no"), "--set", budgets,
+        "--set", "train.total_steps=100",
+    )  # fmt: skip
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert "train.total_steps = 100 would be ignored" in proc.stderr
+    assert "train.total_steps_by_team_size gives 2 drones 320" in proc.stderr
+    assert not (tmp_path / "no").exists()
 
 
 def test_python_m_dronesearch_train_works(tmp_path: Path) -> None:

@@ -131,12 +131,6 @@ def train_run(
         rundir.write_meta(run_dir, cfg)
         if progress:
             tqdm.write(f"run folder: {run_dir}", file=sys.stderr)
-            if cfg.world.n_drones in cfg.train.total_steps_by_team_size:
-                tqdm.write(
-                    f"budget: {cfg.train.total_steps:,} world-steps for {cfg.world.n_drones} "
-                    "drones (train.total_steps_by_team_size; it replaces train.total_steps)",
-                    file=sys.stderr,
-                )
         _Trainer(cfg, run_dir, progress, coordinator, on_iteration).run(None)
     return run_dir
 

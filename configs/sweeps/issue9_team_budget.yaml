@@ -1,8 +1,9 @@
 # Issue 9, goal 2 greedy: does a budget that grows with the team size close the 4- and 5-drone
-# gap? Today's fast.yaml at 6 M world-steps is within 2% of the scripted sweep greedy at every
-# grid point except 4 drones (96.6%) and 5 drones (97.3%), where a drone parks (turns its camera
-# in place) in states late in an episode that few training episodes reach; sampled, the same
-# teams are within 0.5% (docs/REPRODUCTION.md "Why greedy teams miss a target: parked drones").
+# gap? fast.yaml before this sweep (6 M world-steps) was within 2% of the scripted sweep greedy
+# at every grid point except 4 drones (96.6%) and 5 drones (97.3%), where a drone parks (turns
+# its camera in place) in states late in an episode that few training episodes reach; sampled,
+# the same teams are within 0.5% (docs/REPRODUCTION.md "Why greedy teams miss a target: parked
+# drones").
 # The hypothesis: those states need more training, as twice the budget closed the inset
 # variant's greedy gap at 3 x 3 ("The budget is what the greedy teams lack"). The budget here is
 # 2 M world-steps per drone (8 M for 4 drones, 10 M for 5, 12 M for 6; 6 M for 3 is fast.yaml's).
