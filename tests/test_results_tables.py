@@ -91,6 +91,12 @@ COMMANDS = {
         "docs/goal2/team_budget/team_budget_sampled.csv",
         "world.n_drones",
     ],
+    "a budget that grows with the team, 4-6 drones, 5 seeds": [
+        "docs/goal2/team_budget/team_budget.csv",
+        "world.n_drones",
+        "--seeds",
+        *[str(s) for s in range(5)],
+    ],
     "today's fast.yaml, team size (Fig. 7)": [
         "docs/goal2/team_budget/team_budget.csv",
         "world.n_drones",
@@ -145,6 +151,7 @@ ROWS = {
     "the stagnation count wrapped round, 3 x 3": 1,
     "a budget that grows with the team, 4-6 drones": 3,
     "a budget that grows with the team, 4-6 drones, sampled": 3,
+    "a budget that grows with the team, 4-6 drones, 5 seeds": 3,
 }
 """Rows of a table other than the five grid points of goal 2."""
 

@@ -11,12 +11,13 @@
 # fast.yaml's were then). The grid is a diagonal, so run it with --only:
 #   dronesearch sweep configs/sweeps/issue9_team_budget.yaml --workers 2 \
 #     --only 'n_drones=4__total_steps=8000000__*' --only 'n_drones=5__total_steps=10000000__*' \
-#     --only 'n_drones=6__total_steps=12000000__*'
+#     --only 'n_drones=6__total_steps=12000000__seed=[012]'
 # Result (docs/REPRODUCTION.md "A budget that grows with the team"; summaries
 # docs/goal2/team_budget/team_budget.csv and team_budget_sampled.csv), greedy, learned / sweep:
 # 4 drones 98.9% (96.6% at 6 M), 5 drones 98.6% (97.3%), 6 drones 99.4% (98.1%); sampled
 # 99.5%, 99.7%, 99.5%. Greedy misses of 200 fresh episodes per trial (loops.py): 18, 10, 1
-# (44, 14, 10 at 6 M). Training 555-605 s, 826-1017 s, 1783-1826 s, side by side. This budget
+# (44, 14, 10 at 6 M). Training 555-605 s, 826-1017 s, 1783-1826 s, side by side. Seeds 3-4
+# at 4 and 5 drones: over five seeds 99.2% and 98.7% greedy (6 drones: seeds 0-2). This budget
 # became fast.yaml's train.total_steps_by_team_size, so fig7_team_size.yaml trains these runs.
 # Expected runtime on 2 cores (--workers 2): about 10, 15 and 30 minutes per trial.
 name: issue9_team_budget
@@ -29,7 +30,7 @@ overrides:
 grid:
   world.n_drones: [4, 5, 6]
   train.total_steps: [8000000, 10000000, 12000000]
-seeds: [0, 1, 2]
+seeds: [0, 1, 2, 3, 4]
 eval:
   episodes: 500
   policies: [learned, sweep]
