@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import os
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -168,31 +169,8 @@ def load_config(
     source = str(path) if path is not None else "config"
     if len(chain) > 1:  # name the base files too: a bad key may be in one of them
         source += f" (over {', then '.join(str(p) for p in chain[1:])})"
-    cfg = validate_config(data, source=source)
     keys = [item.split("=", 1)[0].strip() for item in overrides or []]
-    refuse_an_ignored_budget(data, keys, source)
-    return cfg
-
-
-def refuse_an_ignored_budget(data: dict[str, Any], set_keys: list[str], source: str = "") -> None:
-    """Refuse a ``train.total_steps`` set on purpose that the team's budget would replace.
-
-    ``data`` is a valid config's data and ``set_keys`` the key paths set over its files
-    (``--set``, a sweep's grid and overrides). Where ``train.total_steps_by_team_size`` names
-    the team, an explicit ``train.total_steps`` would be ignored without a word.
-    """
-    if "train.total_steps" not in set_keys:
-        return
-    train, world = data.get("train") or {}, data.get("world") or {}
-    table = {int(k): v for k, v in (train.get("total_steps_by_team_size") or {}).items()}
-    n = int(world.get("n_drones", WorldConfig.model_fields["n_drones"].default))
-    if n in table:
-        where = f"{source}: " if source else ""
-        raise ConfigError(
-            f"{where}train.total_steps = {train.get('total_steps')} would be ignored: "
-            f"train.total_steps_by_team_size gives {n} drones {table[n]}; change it there, "
-            "or clear it (train.total_steps_by_team_size={})"
-        )
+    return validate_config(data, source=source, set_keys=keys)
 
 
 def read_yaml(path: str | Path) -> dict[str, Any]:
@@ -345,18 +323,46 @@ def apply_override(data: dict[str, Any], item: str) -> None:
         node[parts[-1]] = raw
 
 
-def validate_config(data: dict[str, Any], source: str = "config") -> ExperimentConfig:
-    """Build an ``ExperimentConfig`` from plain data, with readable errors."""
+def validate_config(
+    data: dict[str, Any], source: str = "config", set_keys: Sequence[str] = ()
+) -> ExperimentConfig:
+    """Build an ``ExperimentConfig`` from plain data, with readable errors.
+
+    ``set_keys``: the key paths set over the config's files (``--set``, a sweep's grid and
+    overrides, a study's parameters), checked for values the config would ignore.
+    """
     try:
         cfg = ExperimentConfig.model_validate(data)
     except ValidationError as exc:
         lines = [describe_error(e, ExperimentConfig, top_keys=[BASE_KEY]) for e in exc.errors()]
         raise ConfigError(f"{source}: invalid config\n  " + "\n  ".join(lines)) from None
     lines = booleans_as_numbers(data, ExperimentConfig) + non_finite(cfg.to_dict())
-    lines += _training_world_problems(cfg)
+    lines += _training_world_problems(cfg) + _ignored_budget(data, cfg, set_keys)
     if lines:
         raise ConfigError(f"{source}: invalid config\n  " + "\n  ".join(lines))
     return cfg
+
+
+def _ignored_budget(
+    data: dict[str, Any], cfg: ExperimentConfig, set_keys: Sequence[str]
+) -> list[str]:
+    """A ``train.total_steps`` set on purpose that the team's budget would replace, if any.
+
+    ``train.total_steps_by_team_size`` replaces it for the team sizes it names, so it would be
+    ignored without a word. The validator has cleared the map: it is read from ``data``.
+    """
+    if "train.total_steps" not in set_keys:
+        return []
+    train = data.get("train") or {}
+    table = {int(k): v for k, v in (train.get("total_steps_by_team_size") or {}).items()}
+    n = cfg.world.n_drones
+    if n not in table:
+        return []
+    return [
+        f"train.total_steps = {train.get('total_steps')} would be ignored: "
+        f"train.total_steps_by_team_size gives {n} drones {table[n]}; change it there, "
+        "or clear it (train.total_steps_by_team_size={})"
+    ]
 
 
 def _training_world_data(cfg: ExperimentConfig) -> dict[str, Any]:

@@ -43,7 +43,6 @@ from dronesearch.experiment.config import (
     ExperimentConfig,
     read_config_data,
     read_yaml,
-    refuse_an_ignored_budget,
     resolve_base,
     validate_config,
 )
@@ -211,9 +210,8 @@ def expand(spec: SweepSpec, path: Path) -> list[Trial]:
                     _set_path(data, key, value, f"{path}: grid")
             data["seed"] = seed
             data["name"] = spec.name
-            config = validate_config(data, source=f"{path}: trial {trial_id}")
-            refuse_an_ignored_budget(
-                data, [*spec.overrides, *params], source=f"{path}: trial {trial_id}"
+            config = validate_config(
+                data, source=f"{path}: trial {trial_id}", set_keys=[*spec.overrides, *params]
             )
             trials.append(Trial(trial_id=trial_id, params=params, seed=seed, config=config))
     return trials

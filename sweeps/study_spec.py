@@ -38,7 +38,6 @@ from dronesearch.experiment.config import (
     ExperimentConfig,
     read_config_data,
     read_yaml,
-    refuse_an_ignored_budget,
     resolve_base,
     validate_config,
 )
@@ -265,8 +264,7 @@ def trial_config(
         _set_path(data, key, value, source)
     data["seed"] = seed
     data["name"] = study.spec.name
-    cfg = validate_config(data, source=source)
-    refuse_an_ignored_budget(data, [*study.spec.overrides, *params], source)
+    cfg = validate_config(data, source=source, set_keys=[*study.spec.overrides, *params])
     if threads is None:
         return cfg
     return validate_config(cap_torch_threads(cfg.to_dict(), threads), source=source)
