@@ -33,7 +33,9 @@ class NetArch(_Strict):
     """Separate actor (``pi``) and critic (``vf``) hidden layers."""
 
     pi: list[LayerWidth] = Field(default_factory=lambda: [200, 100], max_length=16)
+    """Widths of the actor's (policy's) hidden layers, from the input on."""
     vf: list[LayerWidth] = Field(default_factory=lambda: [200, 100], max_length=16)
+    """Widths of the critic's (value function's) hidden layers, from the input on."""
 
 
 class PolicyKwargs(_Strict):
@@ -93,8 +95,11 @@ class LearnerConfig(_Strict):
     from 0 to the schedule's value, which it then follows (0: no warm-up; needs a step
     budget). Smaller first updates, while the critic still knows nothing."""
     n_steps: int = Field(32, ge=1, le=8192)
+    """Rollout length: steps of each world between two updates of a model (SB3's)."""
     gamma: float = Field(0.99, ge=0.0, le=1.0)
+    """Discount factor of the returns."""
     gae_lambda: float = Field(1.0, ge=0.0, le=1.0)
+    """GAE's lambda; 1.0: the advantage is the bootstrapped n-step return minus the value."""
     ent_coef: float = Field(0.001, ge=0.0)
     """Entropy bonus weight (at the start of training, if ``ent_coef_final`` is set)."""
     ent_coef_final: float | None = Field(None, ge=-1.0)
@@ -107,11 +112,13 @@ class LearnerConfig(_Strict):
     """The share of ``train.total_steps`` after which the entropy weight has reached
     ``ent_coef_final`` and stays there (1.0: at the end of the run)."""
     vf_coef: float = Field(1.0, ge=0.0)
+    """Weight of the value loss in each update's loss."""
     max_grad_norm: float | None = Field(0.5, gt=0.0)
     """Clip the gradient of each update to this global L2 norm (SB3's default, 0.5). ``null``:
     no clipping, as the paper names none (SB3 is given ``inf``: its clip is then a no-op,
     and the masked update skips it). The paper: not stated."""
     normalize_advantage: bool = False
+    """Normalise each rollout's advantages to zero mean and unit std (SB3's A2C: off)."""
     use_rms_prop: bool = True
     """A2C only, the older key of ``optimizer``: true is RMSprop (SB3's default, as in the A3C
     paper), false Adam. Used when ``optimizer`` is unset; if both are set they must agree."""

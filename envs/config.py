@@ -203,7 +203,9 @@ class ScheduledFailure(_Strict):
     """Drone ``drone`` fails during its world's step number ``step`` (1 = the first step)."""
 
     drone: StrictInt = Field(ge=0, le=63)
+    """Index of the failing drone (below ``n_drones``)."""
     step: StrictInt = Field(ge=1, le=1_000_000)
+    """The world's step on which it fails (1 = the first step; at most ``max_steps``)."""
 
 
 class FailureConfig(_Strict):

@@ -55,10 +55,15 @@ class FloatDist(_Strict):
     """A real number in ``[low, high]``, log-uniform with ``log``, on a grid with ``step``."""
 
     type: Literal["float"]
+    """Names this distribution."""
     low: float
+    """Smallest value (inclusive)."""
     high: float
+    """Largest value (inclusive)."""
     log: bool = False
+    """Sample the logarithm uniformly (needs ``low`` > 0)."""
     step: float | None = Field(None, gt=0.0)
+    """Sample only ``low``, ``low + step``, ... (``null``: any real number; not with ``log``)."""
 
     @model_validator(mode="after")
     def _bounds(self) -> FloatDist:
@@ -75,10 +80,15 @@ class IntDist(_Strict):
     """An integer in ``[low, high]``, log-uniform with ``log``, every ``step`` otherwise."""
 
     type: Literal["int"]
+    """Names this distribution."""
     low: int
+    """Smallest value (inclusive)."""
     high: int
+    """Largest value (inclusive)."""
     log: bool = False
+    """Sample the logarithm uniformly (needs ``low`` >= 1; not with a ``step`` other than 1)."""
     step: int = Field(1, ge=1)
+    """Sample only ``low``, ``low + step``, ..."""
 
     @model_validator(mode="after")
     def _bounds(self) -> IntDist:
@@ -95,7 +105,9 @@ class CategoricalDist(_Strict):
     """One of ``choices``: numbers, strings, booleans, null, or lists and mappings of them."""
 
     type: Literal["categorical"]
+    """Names this distribution."""
     choices: list[Any] = Field(min_length=1)
+    """The values to choose among, each once."""
 
     @field_validator("choices")
     @classmethod
@@ -134,7 +146,9 @@ class Objective(_Strict):
     """How a trained team is scored: greedy or sampled play on fresh paired episodes."""
 
     episodes: int = Field(200, ge=1)
+    """Fresh paired episodes that score each trained team."""
     deterministic: bool = True
+    """Learned policies act greedily (false: they sample their actions)."""
     seed: int = 777
     """Seed of the episodes; keep it apart from ``eval.seed`` so the final report is fresh."""
     n_worlds: int | None = Field(None, ge=1)
@@ -147,6 +161,7 @@ class Pruning(_Strict):
     evaluations: int = Field(3, ge=0)
     """Evaluations per training run, evenly spaced inside it (0: no pruning)."""
     episodes: int = Field(50, ge=1)
+    """Episodes of each intermediate evaluation."""
     seed: int | None = None
     """Seed of the intermediate episodes (default: the objective's seed)."""
     startup_trials: int = Field(3, ge=0)
@@ -159,7 +174,10 @@ class Sampler(_Strict):
     """Optuna's sampler: ``tpe`` (the default, as RL Zoo) or ``random``."""
 
     type: Literal["tpe", "random"] = "tpe"
+    """``tpe``: Optuna's ``TPESampler``; ``random``: its ``RandomSampler``."""
     seed: int | None = 0
+    """Seed of the sampler; each worker and each resume draws its own points from it
+    (``null``: unseeded)."""
     startup_trials: int = Field(5, ge=0)
     """``tpe``: random trials before the model of good and bad points takes over."""
 
@@ -168,13 +186,19 @@ class StudySpec(_Strict):
     """The validated contents of a study file."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+    """Name of the study folder under ``--out``."""
     description: str = ""
+    """Free text, e.g. what the study looks for."""
     base: str | None = None
     """Base experiment config (YAML). ``None``: the defaults (the paper's Table I)."""
     overrides: dict[str, Any] = Field(default_factory=dict)
+    """Key path -> value for every trial."""
     space: dict[str, Distribution] = Field(min_length=1)
+    """Key path -> the distribution its value is sampled from."""
     trials: int = Field(20, ge=1)
+    """Complete or pruned trials the study runs to (``--trials`` overrides it)."""
     seeds: Seeds = Field(default_factory=lambda: [0])
+    """Each trial trains once per seed; its objective is the mean over the seeds."""
     objective: Objective = Field(default_factory=Objective)
     pruning: Pruning | None = Field(default_factory=Pruning)
     """``null``: no pruning."""
