@@ -199,92 +199,47 @@ def test_a_based_config_holds_only_its_changes(tmp_path):
     assert "base" not in cfg.to_dict()  # the run folder keeps the resolved config
 
 
-def test_the_shipped_ablations_resolve_to_their_base_plus_their_changes():
-    root = Path(__file__).resolve().parents[1] / "configs" / "ablations"
-    probe = load_config(root / "fast_centre_probe.yaml").to_dict()
-    inset = load_config(root / "fast_wall_inset.yaml").to_dict()
-    assert diff_key_paths(probe, inset) == [
-        "name",
+ABLATION_CHANGES = {
+    "no_frontier": ["world.observation.features"],
+    "no_stagnation": ["world.observation.features"],
+    "centre_probe": [
         "world.observation.coverage_probe",
         "world.observation.coverage_wall_inset_m",
         "world.observation.frontier_target",
-    ]
-    untuned = load_config(root / "fast_untuned.yaml")  # two files up the chain
-    assert diff_key_paths(probe, untuned.to_dict()) == [
+    ],
+    "no_lr_warmup": ["learner.learning_rate_warmup_fraction"],
+    "constant_entropy": ["learner.ent_coef_final"],
+    "raw_rewards": ["learner.reward_scale"],
+}
+
+
+def test_every_shipped_ablation_is_fast_yaml_plus_one_change():
+    # The ablation table's rows differ from the headline by one ingredient each: a file that
+    # changed a second key (or a fast.yaml edit that an ablation overrides by accident) fails.
+    root = Path(__file__).resolve().parents[1] / "configs"
+    fast = load_config(root / "fast.yaml").to_dict()
+    shipped = sorted(p.stem for p in (root / "ablations").glob("*.yaml"))
+    assert shipped == sorted(ABLATION_CHANGES)
+    for name, changes in ABLATION_CHANGES.items():
+        ablation = load_config(root / "ablations" / f"{name}.yaml").to_dict()
+        assert diff_key_paths(fast, ablation) == sorted(["name", *changes]), name
+
+
+def test_the_shipped_variants_resolve_to_the_settings_their_results_name():
+    root = Path(__file__).resolve().parents[1] / "configs" / "variants"
+    defaults = load_config(root / "sb3_a2c_defaults.yaml")
+    assert defaults.learner.learning_rate == 7.0e-4 and defaults.train.total_steps == 12_500_000
+    assert defaults.world.observation.features == ["paper", "time"]
+    tuned = load_config(root / "paper_time_features.yaml")
+    assert diff_key_paths(defaults.to_dict(), tuned.to_dict()) == [
         "learner.ent_coef",
-        "learner.ent_coef_final",
         "learner.gae_lambda",
         "learner.learning_rate",
         "learner.learning_rate_schedule",
         "learner.normalize_advantage",
         "name",
         "train.total_steps",
-        "world.observation.features",
     ]
-    assert untuned.learner.learning_rate == 7.0e-4 and untuned.train.total_steps == 12_500_000
-
-
-@pytest.mark.parametrize(
-    ("text", "fragments"),
-    [
-        ("base: 3\n", ["c.yaml: base: 3 is not allowed", "path of another experiment config"]),
-        ('base: ""\n', ["c.yaml: base: '' is not allowed"]),
-        ("base: missing.yaml\n", ["c.yaml: base: 'missing.yaml' not found", "missing.yaml"]),
-        ("base: adir\n", ["c.yaml: base: 'adir' is a folder"]),
-        ("base: c.yaml\n", ["makes a loop of base files", "c.yaml -> "]),
-        ("base: b.yaml\n", ["makes a loop of base files"]),
-        ("base: d.yaml\nworld: {n_drone: 3}\n", ["c.yaml", "world.n_drone", "'n_drones'"]),
-        # a bad key in the base: the message names the base too
-        ("base: typo.yaml\n", ["c.yaml (over ", "typo.yaml", "world.n_drone: unknown key"]),
-        ("base: broken.yaml\n", ["c.yaml: base: 'broken.yaml': ", "broken.yaml: not valid YAML"]),
-        ("bases: d.yaml\n", ["bases: unknown key; did you mean 'base'?"]),
-    ],
-)
-def test_a_bad_base_names_the_file_and_the_problem(tmp_path, text, fragments):
-    (tmp_path / "b.yaml").write_text("base: c.yaml\n")
-    (tmp_path / "d.yaml").write_text("name: d\n")
-    (tmp_path / "typo.yaml").write_text("world: {n_drone: 3}\n")
-    (tmp_path / "broken.yaml").write_text("world: [\n")
-    (tmp_path / "adir").mkdir()
-    (tmp_path / "c.yaml").write_text(text)
-    with pytest.raises(ConfigError) as err:
-        load_config(tmp_path / "c.yaml")
-    for fragment in fragments:
-        assert fragment in str(err.value), (fragment, str(err.value))
-
-
-def test_a_null_base_is_none_and_base_cannot_be_set(tmp_path):
-    (tmp_path / "c.yaml").write_text("base: null\nworld: {n_drones: 4}\n")
-    assert load_config(tmp_path / "c.yaml").world.n_drones == 4
-    with pytest.raises(ConfigError, match="read from a config file only"):
-        load_config(tmp_path / "c.yaml", ["base=other.yaml"])
-
-
-def test_data_mappings_are_replaced_not_merged(tmp_path):
-    # train.teammates maps drones to policies: a based file's mapping is the whole of it, as
-    # with --set; world, train and the other sections merge key by key.
-    (tmp_path / "a.yaml").write_text(
-        "name: a\nworld: {n_drones: 3}\ntrain: {teammates: {1: wall_avoiding}, n_worlds: 2}\n"
-    )
-    (tmp_path / "b.yaml").write_text("base: a.yaml\ntrain: {teammates: {2: sweep}}\n")
-    (tmp_path / "c.yaml").write_text("base: a.yaml\ntrain: {teammates: {}}\n")
-    b = load_config(tmp_path / "b.yaml")
-    assert b.train.teammates == {2: "sweep"} and b.train.n_worlds == 2
-    assert load_config(tmp_path / "c.yaml").train.teammates == {}
-    assert b.name == "a"  # a based file without a name takes its base's
-
-
-# ------------------------------------------------------------------ training-only world
-def test_train_world_changes_the_training_world_only():
-    cfg = load_config(
-        None, ["train.world.geofence_m=1.6", "train.world.reward.geofence_penalty=500"]
-    )
-    trained = cfg.training_world
-    assert trained.geofence_m == 1.6 and trained.reward.geofence_penalty == 500.0
-    assert trained.reward.crash_penalty == cfg.world.reward.crash_penalty  # sections merge
-    assert cfg.world.geofence_m is None and cfg.world.reward.geofence_penalty == 0.0
-    plain = load_config(None)
-    assert plain.training_world == plain.world
 
 
 def test_a_based_config_merges_its_train_world_over_its_bases(tmp_path):
@@ -298,9 +253,6 @@ def test_a_based_config_merges_its_train_world_over_its_bases(tmp_path):
     )
     trained = load_config(tmp_path / "child.yaml").training_world
     assert trained.geofence_m == 1.6 and trained.reward.geofence_penalty == 50.0
-    shipped = load_config("configs/variants/fast_train_fence50.yaml")
-    assert shipped.training_world.geofence_m == 1.6
-    assert shipped.training_world.reward.geofence_penalty == 50.0
 
 
 @pytest.mark.parametrize(

@@ -1,15 +1,12 @@
-# The headline search: DA2C's settings in the paper's world (3 drones x 3 targets, the fast
-# config as it was when the study ran: ablations/fast_untuned.yaml, observation paper + time),
-# each trial trained for 3 M world-steps (a quarter of that config's 12.5 M budget)
-# and scored by its learned team acting greedily on 200 fresh episodes (seed 777, apart from
-# eval.seed). TPE as RL Zoo does for SB3, with median pruning on 3 intermediate greedy
-# evaluations of 50 episodes. About an hour on 2 cores (--workers 2: 3 to 3.5 minutes per
-# trial on each worker, measured over the first trials), less once pruning starts:
-#   dronesearch tune configs/studies/fast_a2c.yaml [--workers 2] [--trials 40]
-#   dronesearch train runs/studies/fast_a2c/best.yaml --set train.total_steps=12500000
+# The hyperparameter study behind fast.yaml's learner: TPE (as RL Zoo does for SB3) over
+# DA2C's learner settings on variants/sb3_a2c_defaults.yaml (3 drones x 3 targets), each trial
+# trained for 3 M world-steps and scored by its team acting greedily on 200 fresh episodes,
+# with median pruning on 3 intermediate evaluations of 50 episodes. Results:
+# docs/results/hyperparameter-study.md. About an hour on 2 cores:
+#   dronesearch tune configs/studies/fast_a2c.yaml --workers 2 --trials 40
 name: fast_a2c
-description: "DA2C on the pre-study fast config: learning rate and schedule, entropy and its decay, n_steps, GAE, advantage normalisation, worlds, widths"
-base: ../ablations/fast_untuned.yaml
+description: "DA2C learner settings on variants/sb3_a2c_defaults.yaml: learning rate and schedule, entropy and its decay, n_steps, GAE, advantage normalisation, worlds, widths"
+base: ../variants/sb3_a2c_defaults.yaml
 overrides:
   train.total_steps: 3000000
 space:

@@ -1,0 +1,12 @@
+# A learner option the paper leaves open, on paper.yaml (Table I): the A2C loss reduction: mean (SB3) or sum (the paper's Algorithm 2).
+# Five seeds, 500 paired evaluation episodes. Results: docs/results/table1-settings.md.
+#   dronesearch sweep configs/sweeps/paper/learner_loss_reduction.yaml --workers 2
+name: paper_learner_loss_reduction
+description: "Table I (paper.yaml) with the A2C loss reduction varied: mean (SB3), sum (Algorithm 2)"
+base: ../../paper.yaml
+grid:
+  learner.loss_reduction: [mean, sum]
+seeds: [0, 1, 2, 3, 4]
+eval:
+  episodes: 500
+  policies: [learned, random, wall_avoiding, wall_avoiding_safe, sweep]

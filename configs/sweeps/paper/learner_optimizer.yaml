@@ -1,0 +1,12 @@
+# A learner option the paper leaves open, on paper.yaml (Table I): the optimizer: RMSprop (SB3), Adam or SGD.
+# Five seeds, 500 paired evaluation episodes. Results: docs/results/table1-settings.md.
+#   dronesearch sweep configs/sweeps/paper/learner_optimizer.yaml --workers 2
+name: paper_learner_optimizer
+description: "Table I (paper.yaml) with the A2C optimizer varied: rmsprop (SB3), adam, sgd"
+base: ../../paper.yaml
+grid:
+  learner.optimizer: [rmsprop, adam, sgd]
+seeds: [0, 1, 2, 3, 4]
+eval:
+  episodes: 500
+  policies: [learned, random, wall_avoiding, wall_avoiding_safe, sweep]

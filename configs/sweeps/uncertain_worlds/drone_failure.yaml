@@ -1,0 +1,12 @@
+# A world where a fixed plan breaks, drone 0 fails at step 50: variants/paper_time_features.yaml trained in it,
+# evaluated on 500 paired episodes beside the baselines. Results: docs/results/uncertain-worlds.md.
+#   dronesearch sweep configs/sweeps/uncertain_worlds/drone_failure.yaml --workers 1
+name: uncertain_drone_failure
+description: "paper_time_features.yaml trained with a teammate (drone 0) fails at step 50, no crash penalty"
+base: ../../variants/paper_time_features.yaml
+overrides:
+  world.failures.scheduled: [{drone: 0, step: 50}]
+seeds: [0, 1, 2]
+eval:
+  episodes: 500
+  policies: [learned, random, wall_avoiding, sweep]
