@@ -12,6 +12,7 @@ from dronesearch.cli.args import bounded_int, output_folder, positive_int, seed_
 from dronesearch.eval.evaluate import evaluate_config, evaluate_run
 from dronesearch.eval.policies import POLICIES
 from dronesearch.eval.report import format_table
+from dronesearch.experiment.builtin import resolve_config
 from dronesearch.experiment.config import add_set_argument, load_config
 from dronesearch.experiment.errors import UserError
 from dronesearch.experiment.sections import DEFAULT_POLICIES
@@ -28,7 +29,11 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     """The argument parser of ``dronesearch eval``."""
     p = argparse.ArgumentParser(prog=prog, description=DESCRIPTION)
     p.add_argument("run_dir", nargs="?", type=Path, help="a run folder (from dronesearch train)")
-    p.add_argument("--config", type=Path, help="evaluate the baselines of this YAML config")
+    p.add_argument(
+        "--config",
+        type=Path,
+        help="evaluate the baselines of this YAML config (or built-in name: dronesearch configs)",
+    )
     add_set_argument(
         p,
         "; with a run, only the dynamics beyond the paper (world.targets_motion, world.wind, "
@@ -97,7 +102,7 @@ def main(argv: list[str], prog: str = "dronesearch eval") -> int:
             world_overrides=args.overrides,
         )
     else:
-        cfg = load_config(args.config, args.overrides)
+        cfg = load_config(resolve_config(args.config), args.overrides)
         summary = evaluate_config(
             cfg,
             args.policies,

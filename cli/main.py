@@ -42,6 +42,7 @@ COMMANDS: dict[str, Command] = {
     "tune": Command("tune", "hyperparameter search with Optuna"),
     "bench": Command("bench", "print throughput benchmarks of the simulator and trainer"),
     "demo": Command("demo", "the README's main job: a short end-to-end demonstration"),
+    "configs": Command("configs", "list the built-in configs, sweeps and studies (names to use)"),
 }
 
 

@@ -13,13 +13,15 @@ from collections.abc import Callable
 from pathlib import Path
 
 from dronesearch.cli.args import add_backend_args, bounded_float
+from dronesearch.experiment.builtin import resolve_config
 from dronesearch.sweeps.backends import make_backend
 from dronesearch.sweeps.spec import Sweep, load_sweep
 from dronesearch.sweeps.sweep import check_stale, stale_trials, tasks_for, trial_state
 
 EPILOG = """\
 A sweep file names a base config, a grid of key paths and values (cartesian product),
-fixed overrides and seeds; see configs/sweeps/ and docs/REPRODUCTION.md. The sweep folder
+fixed overrides and seeds; see configs/sweeps/ and docs/REPRODUCTION.md. SWEEP is a file
+or a built-in name (`dronesearch configs` lists them), e.g. sweeps/FOLDER/NAME. The sweep folder
 OUT/<name>/ holds one folder per trial, summary.csv, summary.json and plots. Rerunning the
 same command skips finished trials, retries failed ones and resumes interrupted ones.
 Exit status: 0 all trials ok, 1 some failed, 2 bad sweep file or flag.
@@ -34,7 +36,9 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("sweep", type=Path, help="sweep file (YAML)")
+    parser.add_argument(
+        "sweep", type=Path, help="sweep file (YAML), or a built-in name (dronesearch configs)"
+    )
     add_backend_args(parser, "trials")
     parser.add_argument(
         "--cpus-per-trial",
@@ -67,7 +71,8 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
 def main(argv: list[str], prog: str = "dronesearch sweep") -> int:
     """Run the command; returns the exit status."""
     args = build_parser(prog).parse_args(argv)
-    sweep = load_sweep(args.sweep)  # ConfigError (exit 2) before anything runs
+    # A file or a built-in name; a ConfigError (exit 2) before anything runs.
+    sweep = load_sweep(resolve_config(args.sweep, "sweep"))
 
     def only(trial_id: str) -> bool:
         return args.only is None or any(fnmatch.fnmatchcase(trial_id, p) for p in args.only)

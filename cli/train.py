@@ -19,6 +19,7 @@ import yaml
 
 from dronesearch.cli.args import seed_int
 from dronesearch.experiment import rundir
+from dronesearch.experiment.builtin import resolve_config
 from dronesearch.experiment.config import add_set_argument, load_config
 from dronesearch.experiment.errors import TrainingInterruptedError, UserError
 from dronesearch.train.run import resume_run, train_run
@@ -30,9 +31,15 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog=prog,
         description="Train one SB3 model per drone (DA2C) in lockstep, from a YAML config.",
-        epilog="Example: dronesearch train configs/smoke.yaml --set train.n_worlds=8",
+        epilog="Example: dronesearch train smoke --set train.n_worlds=8 (a built-in name; "
+        "or a YAML file)",
     )
-    p.add_argument("config", nargs="?", type=Path, help="experiment YAML (e.g. configs/paper.yaml)")
+    p.add_argument(
+        "config",
+        nargs="?",
+        type=Path,
+        help="experiment YAML, or a built-in name (fast, paper, smoke, ...: dronesearch configs)",
+    )
     p.add_argument(
         "--resume", type=Path, metavar="RUN_DIR", help="continue this run from its last checkpoint"
     )
@@ -74,11 +81,13 @@ def main(argv: list[str], prog: str = "dronesearch train") -> int:
             run_dir = resume_run(args.resume, progress=not args.no_progress, command=command)
         else:
             if args.config is None:
-                raise UserError("give a CONFIG file (e.g. configs/smoke.yaml) or --resume RUN_DIR")
+                raise UserError(
+                    "give a CONFIG file or built-in name (e.g. smoke) or --resume RUN_DIR"
+                )
             overrides = list(args.overrides) + (
                 [f"seed={args.seed}"] if args.seed is not None else []
             )
-            cfg = load_config(args.config, overrides)
+            cfg = load_config(resolve_config(args.config), overrides)
             if args.print_config:
                 shown = "".join(f" --set {o}" for o in args.overrides)
                 shown += f" --seed {args.seed}" if args.seed is not None else ""

@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 from dronesearch.cli.args import add_backend_args, bounded_int
+from dronesearch.experiment.builtin import resolve_config
 from dronesearch.sweeps.backends import default_workers
 from dronesearch.sweeps.study_spec import CategoricalDist, FloatDist, IntDist, Study, load_study
 
@@ -34,7 +35,9 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("study", type=Path, help="study file (YAML)")
+    parser.add_argument(
+        "study", type=Path, help="study file (YAML), or a built-in name (dronesearch configs)"
+    )
     add_backend_args(parser, "trials")
     parser.add_argument(
         "--trials",
@@ -61,7 +64,8 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
 def main(argv: list[str], prog: str = "dronesearch tune") -> int:
     """Run the command; returns the exit status."""
     args = build_parser(prog).parse_args(argv)
-    study = load_study(args.study)  # ConfigError (exit 2) before anything runs
+    # A file or a built-in name; a ConfigError (exit 2) before anything runs.
+    study = load_study(resolve_config(args.study, "study"))
     if args.dry_run:
         print_plan(study, args.out, args.trials)
         return 0

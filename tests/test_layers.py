@@ -59,9 +59,14 @@ def _package(module: str) -> str:
     return module.split(".")[1]
 
 
+DATA = {"configs"}
+"""Linked folders that are package data, not code (the built-in configs): no layer, no module."""
+
+
 def test_every_folder_of_the_package_has_a_layer():
     linked = {p.name for p in (ROOT / "dronesearch").iterdir() if p.is_symlink()}
-    assert linked == set(RANK)
+    assert linked - DATA == set(RANK)
+    assert not [py for d in DATA for py in (ROOT / "dronesearch" / d).rglob("*.py")]
     assert len(MODULES) > 40
 
 

@@ -204,7 +204,9 @@ def test_demo_bad_budget_is_a_user_error(tmp_path):
 @pytest.mark.parametrize(
     ("args", "budget"),
     [
-        ([], "train.total_steps=4500000"),  # the bundled fast.yaml: the demo's budget
+        ([], "train.total_steps=4500000"),  # the packaged fast.yaml: the demo's budget
+        (["--config", "fast"], "train.total_steps=4500000"),  # the same, by its name
+        (["--config", "smoke"], None),  # a built-in name: its own budget
         (["--config", str(ROOT / "configs" / "smoke.yaml")], None),  # its own budget
         (
             ["--config", str(ROOT / "configs" / "smoke.yaml"), "--steps", "300"],
