@@ -9,9 +9,11 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError, model_validator
+from pydantic import Field, TypeAdapter, ValidationError, model_validator
 from stable_baselines3.common.type_aliases import Schedule
 from stable_baselines3.common.utils import LinearSchedule
+
+from dronesearch.envs.strict import StrictModel
 
 OptimizerName = Literal["rmsprop", "adam", "sgd"]
 """A2C's optimizer choices (``LearnerConfig.optimizer``)."""
@@ -21,15 +23,11 @@ LossReduction = Literal["mean", "sum"]
 _BOOL = TypeAdapter(bool)
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
-
-
 LayerWidth = Annotated[int, Field(ge=1, le=4096)]
 """Units in one hidden layer."""
 
 
-class NetArch(_Strict):
+class NetArch(StrictModel):
     """Separate actor (``pi``) and critic (``vf``) hidden layers."""
 
     pi: list[LayerWidth] = Field(default_factory=lambda: [200, 100], max_length=16)
@@ -38,7 +36,7 @@ class NetArch(_Strict):
     """Widths of the critic's (value function's) hidden layers, from the input on."""
 
 
-class PolicyKwargs(_Strict):
+class PolicyKwargs(StrictModel):
     """The subset of SB3 ``policy_kwargs`` the config exposes."""
 
     net_arch: NetArch = Field(default_factory=NetArch)
@@ -69,7 +67,7 @@ class WarmedUp:
         return f"WarmedUp(rate={self.rate!r}, fraction={self.fraction})"
 
 
-class LearnerConfig(_Strict):
+class LearnerConfig(StrictModel):
     """How each drone learns. Defaults are the paper's Table I."""
 
     algo: Literal["A2C", "PPO"] = "A2C"
@@ -256,7 +254,7 @@ class LearnerConfig(_Strict):
         return common
 
 
-class BaselinesConfig(_Strict):
+class BaselinesConfig(StrictModel):
     """Parameters of the scripted policies (``agents.baselines``)."""
 
     wall_margin_m: float = Field(1.0, ge=0.0)

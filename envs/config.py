@@ -10,7 +10,9 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StrictInt, field_validator, model_validator
+from pydantic import Field, StrictInt, field_validator, model_validator
+
+from dronesearch.envs.strict import StrictModel
 
 MAX_COVERAGE_CELLS = 100_000
 """Every world keeps a coverage grid per drone; beyond this it outgrows memory and time."""
@@ -26,13 +28,7 @@ MAX_TARGET_SPEED_MPS = 100.0
 MAX_WIND_MPS = 100.0
 
 
-class _Strict(BaseModel):
-    """Base for config sections: unknown keys are errors, values are validated on assignment."""
-
-    model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=False)
-
-
-class NoiseConfig(_Strict):
+class NoiseConfig(StrictModel):
     """Zero-mean Gaussian perturbations applied after every action (paper, section III-C)."""
 
     direction_std_rad: float = Field(0.1, ge=0.0)
@@ -44,7 +40,7 @@ class NoiseConfig(_Strict):
     """Std of the camera yaw, radians, applied every step the drone is operative."""
 
 
-class CameraConfig(_Strict):
+class CameraConfig(StrictModel):
     """The downward-looking camera's footprint: a circular sector centred on the yaw."""
 
     fov_deg: float = Field(60.0, gt=0.0, le=360.0)
@@ -59,7 +55,7 @@ class CameraConfig(_Strict):
     """Std of the bearing used to estimate a detected target's position, degrees."""
 
 
-class RewardConfig(_Strict):
+class RewardConfig(StrictModel):
     """The paper's rewards (section IV-A), in the paper's units."""
 
     target_found: float = Field(900.0, ge=0.0)
@@ -74,7 +70,7 @@ class RewardConfig(_Strict):
     what a crash does, but the drone lives on to learn what to do instead."""
 
 
-class ObservationConfig(_Strict):
+class ObservationConfig(StrictModel):
     """Which named features each drone observes; see ``envs.observation`` for the layout."""
 
     features: list[FeatureName] = Field(
@@ -127,7 +123,7 @@ class ObservationConfig(_Strict):
         return self
 
 
-class TargetMotionConfig(_Strict):
+class TargetMotionConfig(StrictModel):
     """How the targets move during an episode (beyond the paper: off, ``static``, by default).
 
     A moving target keeps moving after it is found (it counts once) and is reflected at the
@@ -158,7 +154,7 @@ class TargetMotionConfig(_Strict):
         return self.model != "static"
 
 
-class WindConfig(_Strict):
+class WindConfig(StrictModel):
     """A drift added to every operative drone's motion (beyond the paper: off by default).
 
     The wind is the same for every drone of a world: ``velocity_mps`` plus, with
@@ -199,7 +195,7 @@ class WindConfig(_Strict):
         return self.gust_std_mps > 0.0 or any(v != 0.0 for v in self.velocity_mps)
 
 
-class ScheduledFailure(_Strict):
+class ScheduledFailure(StrictModel):
     """Drone ``drone`` fails during its world's step number ``step`` (1 = the first step)."""
 
     drone: StrictInt = Field(ge=0, le=63)
@@ -208,7 +204,7 @@ class ScheduledFailure(_Strict):
     """The world's step on which it fails (1 = the first step; at most ``max_steps``)."""
 
 
-class FailureConfig(_Strict):
+class FailureConfig(StrictModel):
     """Drones failing in flight (beyond the paper: off by default).
 
     A failing drone flies its step, then goes down where it is: it is inoperative for the
@@ -237,7 +233,7 @@ class FailureConfig(_Strict):
         return self.probability_per_step > 0.0 or bool(self.scheduled)
 
 
-class WorldConfig(_Strict):
+class WorldConfig(StrictModel):
     """The search world: area, team, targets, dynamics, camera, rewards, observations."""
 
     area_width_m: float = Field(60.0, gt=0.0, le=10_000.0)

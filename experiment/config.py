@@ -28,11 +28,12 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, Field, ValidationError, model_validator
 
 from dronesearch.agents.config import BaselinesConfig, LearnerConfig
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.observation import observation_layout
+from dronesearch.envs.strict import StrictModel
 from dronesearch.experiment.errors import ConfigError
 from dronesearch.experiment.schema import (
     booleans_as_numbers,
@@ -43,10 +44,8 @@ from dronesearch.experiment.schema import (
 from dronesearch.experiment.sections import EvalConfig, TrainConfig
 
 
-class ExperimentConfig(BaseModel):
+class ExperimentConfig(StrictModel):
     """Everything a run needs; saved resolved into every run folder."""
-
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
 
     name: str = Field("experiment", pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
     """Short name of the experiment, used in run folder names: a safe file name (letters,

@@ -9,7 +9,6 @@ whole ``ExperimentConfig`` and a part of it (``train.world``: a partial ``WorldC
 
 from __future__ import annotations
 
-import difflib
 import math
 import typing
 from collections.abc import Sequence
@@ -17,6 +16,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from pydantic import BaseModel
+
+from dronesearch.envs.strict import unknown_key
 
 
 @dataclass(frozen=True)
@@ -59,9 +60,7 @@ def describe_error(
     path = ".".join(loc)
     if err["type"] == "extra_forbidden":
         allowed = allowed_keys(rel[:-1], root) + (list(top_keys) if len(rel) == 1 else [])
-        close = difflib.get_close_matches(loc[-1], allowed, n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
-        return f"{path}: unknown key{hint} (allowed: {', '.join(sorted(allowed))})"
+        return unknown_key(path, loc[-1], sorted(allowed))
     value = err.get("input")
     msg = err["msg"]
     if err["type"] == "value_error":

@@ -8,20 +8,19 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
 from dronesearch.agents.baselines import BaselineName
 from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.strict import StrictModel
 from dronesearch.experiment.schema import MergeAs
 
 TeammateName = BaselineName
 """A fixed teammate is one of the baselines (``agents.baselines``)."""
 
 
-class TrainConfig(BaseModel):
+class TrainConfig(StrictModel):
     """How a run trains: budget, parallel worlds, checkpoints, threads."""
-
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
 
     n_worlds: int = Field(1, ge=1, le=65_536)
     """Parallel worlds B stepped in lockstep (the paper used one)."""
@@ -79,10 +78,8 @@ DEFAULT_POLICIES: tuple[PolicyName, ...] = ("learned", "random", "wall_avoiding"
 (``wall_avoiding_safe`` on request, e.g. ``--policies``)."""
 
 
-class EvalConfig(BaseModel):
+class EvalConfig(StrictModel):
     """How ``dronesearch eval`` plays its paired episodes."""
-
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
 
     episodes: int = Field(500, ge=1, le=1_000_000)
     """Episodes per policy (the paper: 500)."""

@@ -31,14 +31,13 @@ from typing import Annotated, Any
 
 from pydantic import (
     AfterValidator,
-    BaseModel,
-    ConfigDict,
     Field,
     ValidationError,
     field_validator,
     model_validator,
 )
 
+from dronesearch.envs.strict import StrictModel
 from dronesearch.experiment.config import (
     ExperimentConfig,
     read_config_data,
@@ -73,11 +72,7 @@ BASE_KEY = "base"
 """The grid key that switches the whole base config file."""
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class SweepEval(_Strict):
+class SweepEval(StrictModel):
     """How each trial evaluates its trained team; ``None`` keeps the trial config's value."""
 
     enabled: bool = True
@@ -92,7 +87,7 @@ class SweepEval(_Strict):
     """Learned policies act greedily."""
 
 
-class SweepSpec(_Strict):
+class SweepSpec(StrictModel):
     """The validated contents of a sweep file."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")

@@ -26,14 +26,14 @@ with the message, the study goes on.
 from __future__ import annotations
 
 import copy
-import difflib
 import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, Field, ValidationError, field_validator, model_validator
 
+from dronesearch.envs.strict import StrictModel, unknown_key
 from dronesearch.experiment.config import (
     ExperimentConfig,
     read_config_data,
@@ -47,11 +47,7 @@ from dronesearch.sweeps.backends import cap_torch_threads
 from dronesearch.sweeps.spec import _KEY, Seeds, _set_path
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class FloatDist(_Strict):
+class FloatDist(StrictModel):
     """A real number in ``[low, high]``, log-uniform with ``log``, on a grid with ``step``."""
 
     type: Literal["float"]
@@ -76,7 +72,7 @@ class FloatDist(_Strict):
         return self
 
 
-class IntDist(_Strict):
+class IntDist(StrictModel):
     """An integer in ``[low, high]``, log-uniform with ``log``, every ``step`` otherwise."""
 
     type: Literal["int"]
@@ -101,7 +97,7 @@ class IntDist(_Strict):
         return self
 
 
-class CategoricalDist(_Strict):
+class CategoricalDist(StrictModel):
     """One of ``choices``: numbers, strings, booleans, null, or lists and mappings of them."""
 
     type: Literal["categorical"]
@@ -142,7 +138,7 @@ Distribution = Annotated[FloatDist | IntDist | CategoricalDist, Field(discrimina
 DIST_TYPES = ("float", "int", "categorical")
 
 
-class Objective(_Strict):
+class Objective(StrictModel):
     """How a trained team is scored: greedy or sampled play on fresh paired episodes."""
 
     episodes: int = Field(200, ge=1)
@@ -155,7 +151,7 @@ class Objective(_Strict):
     """Episodes played at once (default: the config's ``eval.n_worlds``)."""
 
 
-class Pruning(_Strict):
+class Pruning(StrictModel):
     """Intermediate evaluations during training, judged by Optuna's ``MedianPruner``."""
 
     evaluations: int = Field(3, ge=0)
@@ -170,7 +166,7 @@ class Pruning(_Strict):
     """Evaluations of each run before it may be pruned."""
 
 
-class Sampler(_Strict):
+class Sampler(StrictModel):
     """Optuna's sampler: ``tpe`` (the default, as RL Zoo) or ``random``."""
 
     type: Literal["tpe", "random"] = "tpe"
@@ -182,7 +178,7 @@ class Sampler(_Strict):
     """``tpe``: random trials before the model of good and bad points takes over."""
 
 
-class StudySpec(_Strict):
+class StudySpec(StrictModel):
     """The validated contents of a study file."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
@@ -305,10 +301,7 @@ def _explain(err: Any) -> str:
         return f"{path}.type: give one of {', '.join(DIST_TYPES)} (got {_tag_of(err)!r})"
     if err["type"] == "extra_forbidden":
         model = _SECTIONS.get(tag or (loc[0] if len(loc) == 2 else ""), StudySpec)
-        allowed = list(model.model_fields)
-        close = difflib.get_close_matches(loc[-1], allowed, n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
-        return f"{path}: unknown key{hint} (allowed: {', '.join(allowed)})"
+        return unknown_key(path, loc[-1], list(model.model_fields))
     return describe_error({**err, "loc": tuple(loc)}, StudySpec)
 
 
