@@ -1,4 +1,4 @@
-"""One batched forward and backward for a team of same-shaped A2C models (issue 9).
+"""One batched forward and backward for a team of same-shaped A2C models.
 
 Why: the drones' networks are small (two 200-100 MLPs), so a per-model call costs more in
 Python, autograd and distribution objects than in arithmetic. ``BatchedTeam`` runs the N

@@ -19,7 +19,7 @@ and agent-transitions/s (N per world-step). For the coordinator's rows, ``paper_
 is the projected wall time of the paper's whole training budget (500 episodes x 900 steps =
 450k world-steps), ``vs_reference`` its rate over the reference's for the same team and B,
 and, for 5 drones, ``slowdown_vs_3`` how many times longer a world-step takes than with 3
-drones (issue 9 asks for at most 1.3). Each figure is the best of ``--repeat`` timings of at
+drones (the aim: at most 1.3). Each figure is the best of ``--repeat`` timings of at
 least ``--seconds`` (x4: one update is a coarse unit) after a warm-up, all six timers of a B
 taking turns, so that a change of machine load hits them alike; other processes on the
 machine lower the figures, and more so with ``--threads 2`` on 2 cores (torch's threads

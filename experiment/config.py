@@ -7,8 +7,8 @@ seed: 0
 world:    {...}   # envs.config.WorldConfig
 learner:  {...}   # agents.config.LearnerConfig (SB3 argument names)
 baselines: {...}  # agents.config.BaselinesConfig
-train:    {...}   # train.config.TrainConfig
-eval:     {...}   # eval.config.EvalConfig
+train:    {...}   # experiment.sections.TrainConfig
+eval:     {...}   # experiment.sections.EvalConfig
 ```
 
 A config with ``base:`` holds only what it changes: its sections are merged key by key over

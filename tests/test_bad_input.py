@@ -204,7 +204,7 @@ RANGES = [
 ]
 CASES += RANGES
 
-# The world options beyond the paper (issue 13): units in the names, bounds, clear rules.
+# The world options beyond the paper: units in the names, bounds, clear rules.
 BEYOND = [  # braces doubled: the rows go through str.format
     (
         "targets-speed-static",

@@ -1,4 +1,4 @@
-"""Beyond the paper (issue 13): moving targets, wind and drone failures in the batched core."""
+"""Beyond the paper: moving targets, wind and drone failures in the batched core."""
 
 from __future__ import annotations
 

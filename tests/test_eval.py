@@ -249,7 +249,7 @@ def test_cli_subprocess_good_and_bad(smoke_run, tmp_path):
     assert "Traceback" not in bad.stderr
 
 
-# ------------------------------------------------- a trained run in a changed world (issue 13)
+# -------------------------------------------------------------- a trained run in a changed world
 def test_a_run_is_evaluated_in_a_changed_world_only_with_its_own_out(smoke_run, tmp_path):
     base = evaluate_run(smoke_run, episodes=6, write=False, n_worlds=3)
     fail = ["world.failures.scheduled=[{drone: 0, step: 5}]"]

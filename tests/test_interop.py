@@ -40,7 +40,7 @@ def supersuit_vec(n_envs: int, seed: int = 0):
 
 @pytest.fixture
 def one_torch_thread():
-    """Small MLPs on a 2-core machine: torch's own threads only add waiting."""
+    """Small MLPs on few cores: torch's own threads only add waiting."""
     import torch
 
     before = torch.get_num_threads()

@@ -1,4 +1,4 @@
-"""The paper's world stays bit for bit what it was before the dynamic options (issue 13).
+"""The paper's world stays bit for bit what it was before the dynamic options were added.
 
 The fingerprints below were recorded from the code BEFORE moving targets, wind and drone
 failures were added (commit 92fca19), by running this file's ``fingerprint_*`` functions
@@ -9,11 +9,10 @@ core and in the PettingZoo env.
 
 The world's float32 trigonometry is numpy's, whose SIMD kernels round differently on CPUs of
 different x86-64 levels (AVX-512, AVX2, SSE4.2), so the same code and seed give other bits
-there. Hence one recorded set per level, each from that same commit: the first on the
-machines the project ran on until 2026-12-18 (labelled AVX-512: it is neither of the other
-two, the only level above them), the AVX2 set on an AMD EPYC (X86_V3), the SSE4.2 set
-there with ``NPY_DISABLE_CPU_FEATURES=X86_V3``. A fingerprint must be one of them; off
-x86-64 nothing is recorded and the tests skip.
+there. Hence one recorded set per level, each from that same commit: the first labelled
+AVX-512 (it is neither of the other two, the only level above them), the AVX2 set on an
+X86_V3 CPU, the SSE4.2 set there with ``NPY_DISABLE_CPU_FEATURES=X86_V3``. A fingerprint
+must be one of them; off x86-64 nothing is recorded and the tests skip.
 
 To re-record (only if the paper's world is meant to change, or for another CPU level):
 ``python -c "from tests.test_paper_world_fingerprint import main; main()"``.
@@ -161,7 +160,7 @@ def fingerprint_pettingzoo() -> str:
 
 
 @pytest.mark.parametrize("case", sorted(CORE_CASES))
-def test_default_world_core_matches_pre_issue13_fingerprint(case):
+def test_default_world_core_matches_the_recorded_fingerprint(case):
     got = fingerprint_core(case)
     recorded = {level: cases[case] for level, cases in RECORDED_CORE.items()}
     assert got in recorded.values(), (
@@ -171,7 +170,7 @@ def test_default_world_core_matches_pre_issue13_fingerprint(case):
     )
 
 
-def test_default_world_pettingzoo_matches_pre_issue13_fingerprint():
+def test_default_world_pettingzoo_matches_the_recorded_fingerprint():
     got = fingerprint_pettingzoo()
     assert got in RECORDED_PETTINGZOO.values(), (
         f"{got} is none of {RECORDED_PETTINGZOO}; numpy here: {numpy_cpu_level()}"
