@@ -7,11 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from stable_baselines3 import A2C
 
 from dronesearch.agents.rollout import play_episodes
-from dronesearch.envs.core import BatchedSearchWorld
-from dronesearch.envs.vec_env import LockstepWorld
 from dronesearch.eval.policies import load_team
 from dronesearch.experiment.config import load_config
 from dronesearch.experiment.errors import UserError
@@ -20,17 +17,9 @@ SMOKE = Path(__file__).resolve().parents[1] / "configs" / "smoke.yaml"
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory) -> Path:
-    """A run folder with untrained models saved as a run saves them."""
-    cfg = load_config(SMOKE)
-    run = tmp_path_factory.mktemp("team") / "run"
-    (run / "models").mkdir(parents=True)
-    (run / "config.yaml").write_text(yaml.safe_dump(cfg.to_dict()))
-    joint = LockstepWorld(BatchedSearchWorld(cfg.world, n_worlds=1, seed=0))
-    for i, view in enumerate(joint.views):
-        kw = {"net_arch": {"pi": [16], "vf": [16]}}
-        A2C("MlpPolicy", view, policy_kwargs=kw, seed=i).save(run / "models" / f"drone_{i}.zip")
-    return run
+def run(untrained_team_run) -> Path:
+    """A run folder with untrained models saved as a run saves them (tests/conftest.py)."""
+    return untrained_team_run
 
 
 def test_load_team_plays_the_env_it_returns(run):
