@@ -136,8 +136,9 @@ class CoverageStencil:
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(world, drone, cell) indices of every cell in the sector of a looking drone.
 
-        :param pos: (M, N, 2) drone positions; :param yaw_cs: (2, M, N) cos and sin of the
-        yaws; :param looking: (M, N) the camera is on.
+        :param pos: (M, N, 2) drone positions.
+        :param yaw_cs: (2, M, N) cos and sin of the yaws.
+        :param looking: (M, N) the camera is on.
         """
         x, y = pos[..., 0:1], pos[..., 1:2]
         row = np.floor(y / np.float32(self.cell_h)).astype(np.int64) + self.d_row  # (M, N, S)
