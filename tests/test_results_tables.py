@@ -1,6 +1,6 @@
-"""The goal-2 tables of docs/REPRODUCTION.md are what their command prints from the
-committed summaries (``docs/goal2/table.py``): a row edited by hand, or a summary changed
-without its table, fails here."""
+"""The tables of docs/results/ are what their command prints from the committed summaries
+(``scripts/sweep_table.py``): a row edited by hand, or a summary changed without its table,
+fails here. Each case names the page, and the page must show the command itself."""
 
 from __future__ import annotations
 
@@ -13,160 +13,153 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-TABLE = ROOT / "docs" / "goal2" / "table.py"
-SAMPLED = ROOT / "docs" / "goal2" / "sampled.py"
-STAGNATION_200 = [
-    "--extra",
-    "3=docs/issue9_tail/issue9_stagnation_steps.csv",
-    "--where",
-    "world.observation.stagnation_steps=200",
-]
-COMMANDS = {
-    "fast.yaml, team size": [
-        "docs/goal2/fast/fig7_team_size.csv",
-        "world.n_drones",
-        *STAGNATION_200,
-    ],
-    "fast.yaml, targets": ["docs/goal2/fast/fig8_targets.csv", "world.n_targets", *STAGNATION_200],
-    "fence in training (penalty 50), team size": [
-        "docs/goal2/crash_lock/fence50_goal2.csv",
-        "docs/goal2/crash_lock/train_fence_penalty.csv",
-        "world.n_drones",
-        "--where",
-        "world.n_targets=3",
-    ],
-    "fence in training (penalty 50), targets": [
-        "docs/goal2/crash_lock/fence50_goal2.csv",
-        "world.n_targets",
-        "--where",
-        "world.n_drones=3",
-        "--extra",
-        "3=docs/goal2/crash_lock/train_fence_penalty.csv",
-    ],
-    "learning rate warm-up, 2 drones, 20 seeds": [
-        "docs/goal2/crash_lock/lr_warmup.csv",
-        "learner.learning_rate_warmup_fraction",
-        "--seeds",
-        *[str(s) for s in range(20)],
-    ],
-    "learning rate warm-up, 3 x 3, 5 seeds": [
-        "docs/goal2/crash_lock/lr_warmup_3x3.csv",
-        "learner.learning_rate_warmup_fraction",
-        "--seeds",
-        *[str(s) for s in range(5)],
-    ],
-    "goal 1, one seed at a time": [
-        "docs/issue9_tail/goal1_alone.csv",
-        "train.total_steps",
-        "--seeds",
-        *[str(s) for s in range(5)],
-    ],
-    "128 worlds x 16-step rollouts, 3 x 3": [
-        "docs/issue9_tail/issue9_worlds128.csv",
-        "train.n_worlds",
-        "--seeds",
-        *[str(s) for s in range(5)],
-    ],
-    "the stagnation count wrapped round, team size": [
-        "docs/goal2/stagnation_wrap/stagnation_wrap.csv",
-        "world.n_drones",
-        "--seeds",
-        "0",
-        "1",
-        "2",
-    ],
-    "the stagnation count wrapped round, 3 x 3": [
-        "docs/goal2/stagnation_wrap/stagnation_wrap.csv",
-        "world.n_drones",
-        "--where",
-        "world.n_drones=3",
-        "--seeds",
-        *[str(s) for s in range(5)],
-    ],
-    "a budget that grows with the team, 4-6 drones": [
-        "docs/goal2/team_budget/team_budget.csv",
-        "world.n_drones",
-    ],
-    "a budget that grows with the team, 4-6 drones, sampled": [
-        "docs/goal2/team_budget/team_budget_sampled.csv",
-        "world.n_drones",
-    ],
-    "a budget that grows with the team, 4-6 drones, 5 seeds": [
-        "docs/goal2/team_budget/team_budget.csv",
-        "world.n_drones",
-        "--seeds",
-        *[str(s) for s in range(5)],
-    ],
-    "today's fast.yaml, team size (Fig. 7)": [
-        "docs/goal2/team_budget/team_budget.csv",
-        "world.n_drones",
-        "--extra",
-        "2=docs/goal2/crash_lock/lr_warmup.csv",
-        "--extra",
-        "3=docs/goal2/crash_lock/lr_warmup_3x3.csv",
-    ],
-    "fast.yaml at 6 M for every team size (the ramp), team size": [
-        "docs/goal2/crash_lock/lr_warmup_goal2.csv",
-        "world.n_drones",
-        "--where",
-        "world.n_targets=3",
-        "--extra",
-        "2=docs/goal2/crash_lock/lr_warmup.csv",
-        "--extra",
-        "3=docs/goal2/crash_lock/lr_warmup_3x3.csv",
-    ],
-    "today's fast.yaml (the ramp), targets": [
-        "docs/goal2/crash_lock/lr_warmup_goal2.csv",
-        "world.n_targets",
-        "--where",
-        "world.n_drones=3",
-        "--extra",
-        "3=docs/goal2/crash_lock/lr_warmup_3x3.csv",
-    ],
-    "today's fast.yaml (the ramp), team size, sampled": [
-        "docs/goal2/crash_lock/lr_warmup_goal2_sampled.csv",
-        "world.n_drones",
-        "--where",
-        "world.n_targets=3",
-        "--extra",
-        "2=docs/goal2/crash_lock/lr_warmup_sampled.csv",
-        "--extra",
-        "3=docs/goal2/crash_lock/lr_warmup_3x3_sampled.csv",
-    ],
-    "today's fast.yaml (the ramp), targets, sampled": [
-        "docs/goal2/crash_lock/lr_warmup_goal2_sampled.csv",
-        "world.n_targets",
-        "--where",
-        "world.n_drones=3",
-        "--extra",
-        "3=docs/goal2/crash_lock/lr_warmup_3x3_sampled.csv",
-    ],
+TABLE = ROOT / "scripts" / "sweep_table.py"
+SAMPLED = ROOT / "scripts" / "sampled_summary.py"
+RESULTS = "docs/results"
+FIG5 = f"{RESULTS}/fig5-training"
+FIG7 = f"{RESULTS}/fig7-team-size"
+FIG8 = f"{RESULTS}/fig8-targets"
+FIVE_SEEDS = ["--seeds", "0", "1", "2", "3", "4"]
+WARMUP = "learner.learning_rate_warmup_fraction"
+COMMANDS: dict[str, tuple[str, list[str], int]] = {
+    "Fig. 5, greedy": ("fig5-training.md", [f"{FIG5}/summary.csv", WARMUP, *FIVE_SEEDS], 1),
+    "Fig. 5, sampled": (
+        "fig5-training.md",
+        [f"{FIG5}/summary_sampled.csv", WARMUP, *FIVE_SEEDS],
+        1,
+    ),
+    "Fig. 7, greedy": (
+        "fig7-team-size.md",
+        [
+            f"{FIG7}/four_to_six_drones.csv",
+            "world.n_drones",
+            "--extra",
+            f"2={FIG7}/two_drones.csv",
+            "--extra",
+            f"3={FIG5}/summary.csv",
+        ],
+        5,
+    ),
+    "Fig. 7, sampled": (
+        "fig7-team-size.md",
+        [
+            f"{FIG7}/four_to_six_drones_sampled.csv",
+            "world.n_drones",
+            "--extra",
+            f"2={FIG7}/two_drones_sampled.csv",
+            "--extra",
+            f"3={FIG5}/summary_sampled.csv",
+        ],
+        5,
+    ),
+    "Fig. 8, greedy": (
+        "fig8-targets.md",
+        [
+            f"{FIG8}/summary.csv",
+            "world.n_targets",
+            "--where",
+            "world.n_drones=3",
+            "--extra",
+            f"3={FIG5}/summary.csv",
+        ],
+        5,
+    ),
+    "Fig. 8, sampled": (
+        "fig8-targets.md",
+        [
+            f"{FIG8}/summary_sampled.csv",
+            "world.n_targets",
+            "--where",
+            "world.n_drones=3",
+            "--extra",
+            f"3={FIG5}/summary_sampled.csv",
+        ],
+        5,
+    ),
+    "parameter sharing": (
+        "parameter-sharing.md",
+        [
+            f"{RESULTS}/parameter-sharing/shared.csv",
+            "learner.sharing",
+            "--extra",
+            f"independent={RESULTS}/parameter-sharing/independent.csv",
+            "--where",
+            "world.observation.stagnation_steps=200",
+        ],
+        2,
+    ),
 }
-ROWS = {
-    "learning rate warm-up, 2 drones, 20 seeds": 1,
-    "learning rate warm-up, 3 x 3, 5 seeds": 1,
-    "goal 1, one seed at a time": 1,
-    "128 worlds x 16-step rollouts, 3 x 3": 1,
-    "the stagnation count wrapped round, team size": 5,
-    "the stagnation count wrapped round, 3 x 3": 1,
-    "a budget that grows with the team, 4-6 drones": 3,
-    "a budget that grows with the team, 4-6 drones, sampled": 3,
-    "a budget that grows with the team, 4-6 drones, 5 seeds": 3,
-}
-"""Rows of a table other than the five grid points of goal 2."""
+"""Table name -> (its page under docs/results/, the script's arguments, rows below the header)."""
+
+
+def _page(name: str) -> str:
+    return (ROOT / RESULTS / name).read_text(encoding="utf-8")
 
 
 @pytest.mark.parametrize("name", list(COMMANDS))
-def test_a_goal2_table_in_the_docs_is_what_its_command_prints(name: str) -> None:
-    args = COMMANDS[name]
+def test_a_results_table_is_what_its_command_prints(name: str) -> None:
+    page, args, n_rows = COMMANDS[name]
     out = subprocess.run(
         [sys.executable, str(TABLE), *args], cwd=ROOT, capture_output=True, text=True, check=True
     ).stdout
-    rows = out.splitlines()[2:]  # below the header and its rule
-    assert len(rows) == ROWS.get(name, 5), out
-    doc = (ROOT / "docs" / "REPRODUCTION.md").read_text()
-    for line in rows:
-        assert line in doc, f"not in docs/REPRODUCTION.md: {line}"
+    lines = out.splitlines()
+    assert len(lines) == n_rows + 2, out  # the header, its rule, the rows
+    doc = _page(page)
+    for line in lines:
+        assert line in doc, f"not in docs/results/{page}: {line}"
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_a_results_page_shows_the_command_of_its_table(name: str) -> None:
+    page, args, _ = COMMANDS[name]
+    text = " ".join(_page(page).replace("\\\n", " ").split())
+    assert f"python scripts/sweep_table.py {' '.join(args)}" in text, page
+
+
+def test_an_edited_row_is_not_what_the_command_prints(tmp_path: Path) -> None:
+    # The check above can fail: one figure changed in a committed summary changes its row.
+    source = ROOT / FIG5 / "summary.csv"
+    with source.open(newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    rows[0]["eval.learned.team_return.mean"] = "2600.0"
+    edited = tmp_path / "summary.csv"
+    with edited.open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    out = subprocess.run(
+        [sys.executable, str(TABLE), str(edited), WARMUP, *FIVE_SEEDS],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    (row,) = out.splitlines()[2:]
+    assert row.startswith("| 0.15 | 5 | 2600.0, ")
+    assert row not in _page("fig5-training.md")
+
+
+def test_the_table_reads_summaries_with_the_old_name_of_the_lawnmower(tmp_path: Path) -> None:
+    # Committed summaries call the lawnmower baseline `sweep`; new ones `lawnmower`.
+    source = ROOT / FIG5 / "summary.csv"
+    with source.open(newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    renamed = [{k.replace("eval.sweep.", "eval.lawnmower."): v for k, v in r.items()} for r in rows]
+    new = tmp_path / "summary.csv"
+    with new.open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(renamed[0]))
+        writer.writeheader()
+        writer.writerows(renamed)
+    outs = [
+        subprocess.run(
+            [sys.executable, str(TABLE), str(path), WARMUP, *FIVE_SEEDS],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        for path in (source, new)
+    ]
+    assert outs[0] == outs[1]
+    assert "| 2665.9 | 99.4% |" in outs[0]
 
 
 def _trial(sweep: Path, trial_id: str, greedy: float, sampled: float | None) -> None:
