@@ -144,33 +144,73 @@ class Coordinator:
         total_world_steps: int | None = None,
     ) -> None:
         self.world_cfg, self.learner, self.n_worlds, self.seed = world, learner, n_worlds, seed
-        outside = global_rng_state()  # SB3 reseeds the global generators: restored below
         self.log_interval = log_interval
+        self.total_world_steps = total_world_steps
+        outside = global_rng_state()  # SB3 reseeds the global generators: restored below
+        teammates = self._setup_team(teammates)
+        model_seq = self._setup_seeds()
+        self._setup_world(teammates)
+        envs, groups = self._setup_views()
+        self._setup_logging(tensorboard_dir)
+        self._setup_models(envs, groups, model_seq)
+        self._setup_rng(outside)
+        self.ticks = 0
+        self.iteration = 0
+
+    # ------------------------------------------------------------------------------ set-up
+    def _setup_team(self, teammates: dict[int, DronePolicy] | None) -> dict[int, DronePolicy]:
+        """Check the fixed teammates against the world; the other drones learn."""
         teammates = dict(teammates or {})
-        bad = sorted(set(teammates) - set(range(world.n_drones)))
+        n_drones = self.world_cfg.n_drones
+        bad = sorted(set(teammates) - set(range(n_drones)))
         if bad:
-            raise ValueError(
-                f"teammates for drones {bad} but the world has {world.n_drones} drones"
-            )
-        self.learner_drones = [i for i in range(world.n_drones) if i not in teammates]
+            raise ValueError(f"teammates for drones {bad} but the world has {n_drones} drones")
+        self.learner_drones = [i for i in range(n_drones) if i not in teammates]
         if not self.learner_drones:
             raise ValueError("every drone is a fixed teammate: nothing to train")
-        world_seq, model_seq = np.random.SeedSequence(seed).spawn(2)
+        return teammates
+
+    def _setup_seeds(self) -> np.random.SeedSequence:
+        """Derive the world seed from the run seed; returns the models' seed sequence."""
+        world_seq, model_seq = np.random.SeedSequence(self.seed).spawn(2)
         self.world_seed = int(world_seq.generate_state(1)[0])
-        sim = BatchedSearchWorld(world, n_worlds, seed=self.world_seed)
+        return model_seq
+
+    def _setup_world(self, teammates: dict[int, DronePolicy]) -> None:
+        """Build the B batched worlds and the lockstep joint world over them."""
+        sim = BatchedSearchWorld(self.world_cfg, self.n_worlds, seed=self.world_seed)
         self.joint = LockstepWorld(sim, self.learner_drones, teammates, masked=True)
-        if learner.sharing == "shared":
-            envs: list[DroneVecEnv | TeamVecEnv] = [TeamVecEnv(self.joint.views)]
-            names, groups = ["shared"], [list(self.learner_drones)]
+
+    def _setup_views(self) -> tuple[list[DroneVecEnv | TeamVecEnv], list[list[int]]]:
+        """One env per model (a drone's view, or one team env when shared) and its drones."""
+        envs: list[DroneVecEnv | TeamVecEnv]
+        if self.learner.sharing == "shared":
+            envs = [TeamVecEnv(self.joint.views)]
+            self.names, groups = ["shared"], [list(self.learner_drones)]
         else:
             envs = list(self.joint.views)
-            names = [f"drone_{i}" for i in self.learner_drones]
+            self.names = [f"drone_{i}" for i in self.learner_drones]
             groups = [[i] for i in self.learner_drones]
-        self.model_seeds = [int(s) for s in model_seq.generate_state(len(envs))]
+        return envs, groups
+
+    def _setup_logging(self, tensorboard_dir: str | None) -> None:
+        """Open the TensorBoard event file the models' loggers and the team scalars share."""
         self._tb = TensorBoardOutputFormat(tensorboard_dir) if tensorboard_dir else None
         self.summary_writer = self._tb.writer if self._tb else None
+
+    def _setup_models(
+        self,
+        envs: list[DroneVecEnv | TeamVecEnv],
+        groups: list[list[int]],
+        model_seq: np.random.SeedSequence,
+    ) -> None:
+        """Build the SB3 models in drone order (each seeds the global generators), set them up."""
+        self.model_seeds = [int(s) for s in model_seq.generate_state(len(envs))]
         self._learners: list[_Learner] = []
-        for name, env, drones, mseed in zip(names, envs, groups, self.model_seeds, strict=True):
+        learner = self.learner
+        for name, env, drones, mseed in zip(
+            self.names, envs, groups, self.model_seeds, strict=True
+        ):
             model = make_model(learner, env, mseed)  # seeds SB3's global generators first
             outputs: list[KVWriter] = [PrefixedWriter(self._tb, name + "/")] if self._tb else []
             model.set_logger(Logger(folder=None, output_formats=outputs))
@@ -178,22 +218,23 @@ class Coordinator:
                 ReturnNormalizer(env.num_envs, learner.gamma) if learner.normalize_reward else None
             )
             self._learners.append(_Learner(name, model, env, drones, norm))
-        self.total_world_steps = total_world_steps
         for lrn in self._learners:
             total = self._total_timesteps(lrn)
             lrn.model._setup_learn(total, None, reset_num_timesteps=True, tb_log_name=lrn.name)
         self.models: list[OnPolicyAlgorithm] = [lrn.model for lrn in self._learners]
         self.batched = self._batched_team()
-        # The run's own generator states (SB3 samples actions from torch's global generator
-        # and minibatches from numpy's): swapped in while the coordinator works and out again
-        # afterwards, so other code in the process (an evaluation, a second coordinator) never
-        # shifts this run's random numbers.
+
+    def _setup_rng(self, outside: dict[str, Any]) -> None:
+        """Keep the generator states the set-up left as the run's own; give back ``outside``.
+
+        SB3 samples actions from torch's global generator and minibatches from numpy's: the
+        run's states are swapped in while the coordinator works and out again afterwards, so
+        other code in the process (an evaluation, a second coordinator) never shifts this
+        run's random numbers.
+        """
         self._rng = global_rng_state()
         self._rng_depth = 0
         set_global_rng_state(outside)
-        self.names = names
-        self.ticks = 0
-        self.iteration = 0
 
     # ---------------------------------------------------------------------------- counters
     @property
