@@ -14,19 +14,22 @@ features only (by name, through ``envs.observation.feature_index``).
   one 1 m step.
 * ``wall_avoiding_safe``: the same policy with the margin computed from the world config
   (``safe_wall_margin_m``): collision-free under the configured noise.
-* ``sweep``: a scripted, coordinated lawnmower (not in the paper). The area is split into one
-  band per drone along its long side; each band is swept in passes with the camera turned
-  perpendicular to the motion. It knows its drone index and the team size, which learners do
-  not: it is the near-optimal reference.
+* ``lawnmower``: a scripted, coordinated boustrophedon (not in the paper). The area is split
+  into one band per drone along its long side; each band is flown in back-and-forth passes
+  with the camera turned perpendicular to the motion. It knows its drone index and the team
+  size, which learners do not: it is the near-optimal reference. Its former name ``sweep`` is
+  still read (``current_name``).
 """
 
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Mapping
-from typing import Literal, get_args
+from typing import Literal, TypeVar, get_args
 
 import numpy as np
+from pydantic import BeforeValidator
 
 from dronesearch.agents.config import BaselinesConfig
 from dronesearch.agents.team import DronePolicy, ScriptedTeam
@@ -34,11 +37,53 @@ from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import N_ACTIONS
 from dronesearch.envs.observation import feature_index
 
-BaselineName = Literal["random", "wall_avoiding", "wall_avoiding_safe", "sweep"]
+BaselineName = Literal["random", "wall_avoiding", "wall_avoiding_safe", "lawnmower"]
 """The baselines' names: the one list (configs, ``make_baseline`` and the commands use it)."""
 
 BASELINES: tuple[BaselineName, ...] = get_args(BaselineName)
 """Names accepted by ``make_baseline``, in order."""
+
+RENAMED: dict[str, BaselineName] = {"sweep": "lawnmower"}
+"""Former baseline names -> today's: still accepted on input and read in old output files."""
+
+_NOTED: set[str] = set()
+"""Former names already noted on stderr by this process (``current_name``)."""
+
+V = TypeVar("V")
+
+
+def current_name(name: object) -> object:
+    """Today's name for a former baseline name, noted once per process on stderr.
+
+    Any other value comes back unchanged (to be checked by the caller, or by the field's type:
+    ``AcceptsFormerNames`` runs this before a field's own validation).
+    """
+    if not isinstance(name, str) or name not in RENAMED:
+        return name
+    new = RENAMED[name]
+    if name not in _NOTED:
+        _NOTED.add(name)
+        print(f"note: policy {name!r} is now called {new!r}", file=sys.stderr)
+    return new
+
+
+AcceptsFormerNames = BeforeValidator(current_name)
+"""Field metadata: a baseline's former name is read as today's (with the one-line note)."""
+
+
+def with_current_keys(data: Mapping[str, V]) -> dict[str, V]:
+    """``data`` keyed by today's baseline names (an old output file's ``sweep`` entry).
+
+    Silent: the file is ours, not the user's input. A key present under both names keeps the
+    entry under today's name.
+    """
+    out: dict[str, V] = {}
+    for key, value in data.items():
+        new = RENAMED.get(key, key)
+        if new not in out or new == key:
+            out[new] = value
+    return out
+
 
 NORTH, EAST, SOUTH, WEST, YAW_LEFT, YAW_RIGHT = range(N_ACTIONS)
 
@@ -101,7 +146,7 @@ class WallAvoidingPolicy(RandomPolicy):
         return np.where(close, self.away[nearest], actions)
 
 
-class SweepPolicy:
+class LawnmowerPolicy:
     """Coordinated lawnmower over one band per drone, camera perpendicular to the passes.
 
     Geometry (derived from the camera, not tuned per config): the bands run along the long
@@ -292,8 +337,12 @@ def safe_wall_margin_m(world: WorldConfig, sigmas: float) -> float:
 def make_baseline(
     name: str, world: WorldConfig, params: BaselinesConfig, drone: int, seed: int
 ) -> DronePolicy:
-    """Build baseline ``name`` for drone ``drone`` of the team described by ``world``."""
-    policy: RandomPolicy | SweepPolicy
+    """Build baseline ``name`` for drone ``drone`` of the team described by ``world``.
+
+    A former name (``RENAMED``) builds today's baseline.
+    """
+    name = str(current_name(name))
+    policy: RandomPolicy | LawnmowerPolicy
     if name == "random":
         policy = RandomPolicy(world, seed, drone)
     elif name == "wall_avoiding":
@@ -307,8 +356,8 @@ def make_baseline(
                 f"wall distances at {cap:.3g} m; raise world.observation.wall_distance_cap_m"
             )
         policy = WallAvoidingPolicy(world, margin, seed, drone)
-    elif name == "sweep":
-        policy = SweepPolicy(world, params, drone, world.n_drones)
+    elif name == "lawnmower":
+        policy = LawnmowerPolicy(world, params, drone, world.n_drones)
     else:
         raise ValueError(f"unknown baseline {name!r}; expected one of {', '.join(BASELINES)}")
     return policy

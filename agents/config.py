@@ -265,13 +265,13 @@ class BaselinesConfig(StrictModel):
     longest step a drone takes unless its speed noise exceeds this many standard deviations
     (1.6 m in the paper's world; ``agents.baselines.safe_wall_margin_m``)."""
     sweep_wall_margin_m: float = Field(1.0, gt=0.0)
-    """``sweep``: distance from the walls of the pass ends and of the outermost pass lines."""
+    """``lawnmower``: distance from the walls of the pass ends and of the outermost pass lines."""
     sweep_lateral_tolerance_m: float = Field(0.6, gt=0.0)
-    """``sweep``: lateral drift from the pass line tolerated before a correcting move; each
+    """``lawnmower``: lateral drift from the pass line tolerated before a correcting move; each
     pass is planned ``range - 2 x tolerance`` wide so drift never opens a gap."""
     sweep_yaw_tolerance_deg: float = Field(20.0, gt=0.0, le=180.0)
-    """``sweep``: camera drift from perpendicular tolerated before a correcting turn (at
+    """``lawnmower``: camera drift from perpendicular tolerated before a correcting turn (at
     least 0.55 yaw steps, so a turn always lands inside the tolerance)."""
     sweep_corner_looks: bool = True
-    """``sweep``: at each pass end turn the camera toward the end wall and back, to see the
+    """``lawnmower``: at each pass end turn the camera toward the end wall and back, to see the
     corner a perpendicular camera misses (a few hover steps per pass)."""

@@ -4,9 +4,9 @@
    64 worlds) for 4.5 M world-steps,
    3/4 of the config's 6 M, or ``--steps``: the whole demo took 3 min 56 s on 2 cores
    (docs/REPRODUCTION.md, ``make demo``), and the config's learning-rate and
-   entropy schedules run over that shorter budget (sampled, 2637.1 against the sweep's
+   entropy schedules run over that shorter budget (sampled, 2637.1 against the lawnmower's
    2665.0). Another ``--config`` trains for its own budget unless ``--steps`` is given;
-2. evaluates the trained team against the random, wall-avoiding and sweep baselines on the
+2. evaluates the trained team against the random, wall-avoiding and lawnmower baselines on the
    same paired episodes and prints the table (beside the paper's figures). The learned team
    samples its actions here, as it was trained to act;
 3. plots the training curve (as the paper's Fig. 5) and renders one episode of the learned

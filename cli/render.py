@@ -40,7 +40,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
         "--policy",
         default=None,
         metavar="NAME",
-        help=f"one of {', '.join(POLICIES)} (default: learned with a run, sweep with --config)",
+        help=f"one of {', '.join(POLICIES)} (default: learned with a run, lawnmower with --config)",
     )
     p.add_argument(
         "--out", type=output_file, required=True, help="video file: .gif, or .mp4 (imageio-ffmpeg)"
@@ -87,8 +87,8 @@ def main(argv: list[str], prog: str = "dronesearch render") -> int:
         name = args.policy or "learned"
     else:
         cfg = load_config(args.config, args.overrides)
-        name = args.policy or "sweep"
-    check_policies([name], args.run_dir is not None, [name])
+        name = args.policy or "lawnmower"
+    (name,) = check_policies([name], args.run_dir is not None, [name])
     team: TeamPolicy
     if name == "learned":
         team = load_learned(args.run_dir, cfg)

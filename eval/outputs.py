@@ -1,17 +1,21 @@
 """The files of an evaluation: ``eval.json``, ``episodes.csv``, ``returns.png``, ``coverage.png``.
 
 File names are the run-folder format's (``experiment.rundir``); JSON is written by
-``experiment.records.write_json``; the figures are drawn by ``eval.plots``.
+``experiment.records.write_json``; the figures are drawn by ``eval.plots``. Read back
+(``read_eval_json``, ``read_episodes_csv``), a file written before a baseline was renamed
+(``agents.baselines.RENAMED``: ``sweep`` is now ``lawnmower``) comes with today's names.
 """
 
 from __future__ import annotations
 
 import csv
+import json
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from dronesearch.agents.baselines import RENAMED, with_current_keys
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import EPISODE_KEYS
 from dronesearch.experiment import records, rundir
@@ -52,6 +56,44 @@ def write_episodes_csv(
                     row.append("" if isinstance(v, float) and np.isnan(v) else _fmt(v))
                 row += [_fmt(float(r)) for r in ep["drone_returns"][k]]
                 writer.writerow(row)
+
+
+def with_current_names(summary: dict[str, Any]) -> dict[str, Any]:
+    """An evaluation summary (``eval.json``'s form) with today's policy names.
+
+    Its ``policies``, ``paper`` and ``per_episode`` keys and the comparisons' ``a`` and ``b``;
+    the rest as it is.
+    """
+    out = dict(summary)
+    for key in ("policies", "paper", "per_episode"):
+        if isinstance(out.get(key), dict):
+            out[key] = with_current_keys(out[key])
+    if isinstance(out.get("comparisons"), list):
+        out["comparisons"] = [_compared_now(c) for c in out["comparisons"]]
+    return out
+
+
+def _compared_now(comparison: Any) -> Any:
+    """A paired comparison with today's names for its policies ``a`` and ``b``."""
+    if not isinstance(comparison, dict):
+        return comparison
+    names = {k: RENAMED.get(v, v) for k in ("a", "b") if isinstance(v := comparison.get(k), str)}
+    return {**comparison, **names}
+
+
+def read_eval_json(path: Path) -> dict[str, Any]:
+    """An ``eval.json`` with today's policy names (``with_current_names``)."""
+    summary: dict[str, Any] = json.loads(path.read_text())
+    return with_current_names(summary)
+
+
+def read_episodes_csv(path: Path) -> list[dict[str, str]]:
+    """The rows of an ``episodes.csv`` as text, its ``policy`` column with today's names."""
+    with path.open(newline="") as f:
+        rows = list(csv.DictReader(f))
+    for row in rows:
+        row["policy"] = RENAMED.get(row.get("policy", ""), row.get("policy", ""))
+    return rows
 
 
 def _fmt(v: Any) -> Any:

@@ -20,12 +20,15 @@ LABELS = {
     "random": "random",
     "wall_avoiding": "wall-avoiding\n(collision-free)",
     "wall_avoiding_safe": "wall-avoiding\n(safe margin)",
-    "sweep": "sweep (scripted)",
+    "lawnmower": "lawnmower (scripted)",
 }
 
 
 def plot_returns(summary: dict[str, Any], path: Path) -> Path:
-    """Bar chart of mean team return and std per policy, the paper's figure beside ours."""
+    """Bar chart of mean team return and std per policy, the paper's figure beside ours.
+
+    An old ``eval.json`` read with ``eval.outputs.read_eval_json`` shows today's names.
+    """
     names = list(summary["policies"])
     paper = summary.get("paper", {})
     means = [summary["policies"][n]["team_return"]["mean"] for n in names]

@@ -17,7 +17,7 @@ from typing import Any, NamedTuple, get_args
 
 import numpy as np
 
-from dronesearch.agents.baselines import baseline_team, make_teammates
+from dronesearch.agents.baselines import baseline_team, current_name, make_teammates
 from dronesearch.agents.team import LearnedTeam, MixedTeam, TeamPolicy
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import N_ACTIONS, BatchedSearchWorld
@@ -34,8 +34,11 @@ POLICIES: tuple[PolicyName, ...] = get_args(PolicyName)
 def check_policies(
     policies: Sequence[str] | None, have_run: bool, default: Sequence[str]
 ) -> list[str]:
-    """Validate policy names; ``learned`` needs a run folder."""
-    names = list(default if policies is None else policies)
+    """Validate policy names; ``learned`` needs a run folder.
+
+    A baseline's former name (``--policies sweep``) is read as today's, with a one-line note.
+    """
+    names = [str(current_name(p)) for p in (default if policies is None else policies)]
     if not have_run and policies is None:
         names = [p for p in names if p != "learned"]
     if not names:

@@ -6,9 +6,15 @@ from typing import Any
 
 import numpy as np
 
+from dronesearch.eval.outputs import with_current_names
+
 
 def format_table(summary: dict[str, Any]) -> str:
-    """The terminal table: one row per policy, the paper's mean beside ours, then the tests."""
+    """The terminal table: one row per policy, the paper's mean beside ours, then the tests.
+
+    ``summary`` may be an old ``eval.json``: a baseline's former name shows as today's.
+    """
+    summary = with_current_names(summary)
     paper = summary.get("paper", {})
     w = max([14, *(len(name) for name in summary["policies"])])
     head = (

@@ -10,13 +10,14 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, model_validator
 
-from dronesearch.agents.baselines import BaselineName
+from dronesearch.agents.baselines import AcceptsFormerNames, BaselineName
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.strict import StrictModel
 from dronesearch.experiment.schema import MergeAs
 
-TeammateName = BaselineName
-"""A fixed teammate is one of the baselines (``agents.baselines``)."""
+TeammateName = Annotated[BaselineName, AcceptsFormerNames]
+"""A fixed teammate is one of the baselines (``agents.baselines``; a former name is read as
+today's)."""
 
 
 class TrainConfig(StrictModel):
@@ -73,8 +74,11 @@ PolicyName = Literal["learned", BaselineName]
 """A policy ``dronesearch eval`` plays: the run's learned team or a baseline (a nested
 ``Literal`` flattens, so a bad name gets one error listing every name)."""
 
-DEFAULT_POLICIES: tuple[PolicyName, ...] = ("learned", "random", "wall_avoiding", "sweep")
-"""What ``dronesearch eval`` plays unless told: the paper's three and our ``sweep``
+PolicyField = Annotated[PolicyName, AcceptsFormerNames]
+"""A config field holding a policy name: a baseline's former name is read as today's."""
+
+DEFAULT_POLICIES: tuple[PolicyName, ...] = ("learned", "random", "wall_avoiding", "lawnmower")
+"""What ``dronesearch eval`` plays unless told: the paper's three and our ``lawnmower``
 (``wall_avoiding_safe`` on request, e.g. ``--policies``)."""
 
 
@@ -89,5 +93,5 @@ class EvalConfig(StrictModel):
     """Learned policies act greedily by default (see README for why)."""
     seed: int = Field(12345, ge=0, le=2**32 - 1)
     """Seed of the evaluation episodes (separate from the training seed)."""
-    policies: list[PolicyName] = Field(default_factory=lambda: list(DEFAULT_POLICIES))
+    policies: list[PolicyField] = Field(default_factory=lambda: list(DEFAULT_POLICIES))
     """Policies played, in order (``learned`` only with a run folder)."""

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from dronesearch.agents.baselines import with_current_keys
 from dronesearch.experiment.records import write_json
 from dronesearch.experiment.rundir import read_metrics
 from dronesearch.sweeps.layout import (
@@ -80,12 +81,16 @@ def write_report(sweep: Sweep, sweep_dir: Path, results: dict[str, dict[str, Any
 
 
 def summary_row(result: dict[str, Any], keys: list[str]) -> dict[str, Any]:
-    """One flat row of the summary table from a trial's result."""
+    """One flat row of the summary table from a trial's result.
+
+    A result written before a baseline was renamed gives today's columns (``eval.sweep.*``
+    of an old trial is ``eval.lawnmower.*``).
+    """
     params = result.get("params") or {}
     row: dict[str, Any] = {k: result.get(k) for k in FIXED_COLUMNS}
     row.update({k: params.get(k) for k in keys})
-    row.update(_flatten(result.get("eval") or {}, "eval"))
-    row.update(_flatten(result.get("paper") or {}, "paper"))
+    row.update(_flatten(with_current_keys(result.get("eval") or {}), "eval"))
+    row.update(_flatten(with_current_keys(result.get("paper") or {}), "paper"))
     row["error"] = result.get("error")
     return row
 

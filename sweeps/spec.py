@@ -10,7 +10,7 @@ overrides:                    # fixed values for every trial, applied before the
 seeds: [0, 1, 2, 3, 4]        # every grid point runs once per seed
 eval:                         # the evaluation after training (defaults: the config's eval)
   episodes: 500
-  policies: [learned, random, wall_avoiding, sweep]
+  policies: [learned, random, wall_avoiding, lawnmower]
 ```
 
 ``grid`` may also hold ``base: [a.yaml, b.yaml]`` to compare whole configs (then the top-level
@@ -47,7 +47,7 @@ from dronesearch.experiment.config import (
 )
 from dronesearch.experiment.errors import ConfigError
 from dronesearch.experiment.schema import describe_error
-from dronesearch.experiment.sections import PolicyName
+from dronesearch.experiment.sections import PolicyField
 
 _KEY = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*$")
 _RESERVED = {
@@ -79,8 +79,9 @@ class SweepEval(StrictModel):
     """Evaluate after training (off: train only)."""
     episodes: int | None = Field(None, ge=1)
     """Paired episodes per policy (the paper: 500)."""
-    policies: list[PolicyName] | None = Field(None, min_length=1)
-    """Policies to play: ``learned`` and the baselines ``random``, ``wall_avoiding``, ``sweep``."""
+    policies: list[PolicyField] | None = Field(None, min_length=1)
+    """Policies to play: ``learned`` and the baselines (``random``, ``wall_avoiding``,
+    ``wall_avoiding_safe``, ``lawnmower``)."""
     seed: int | None = None
     """Seed of the evaluation episodes (the same for every trial, so trials are paired)."""
     deterministic: bool | None = None

@@ -1,4 +1,4 @@
-"""The scripted baselines: random, wall-avoiding (all four walls right), coordinated sweep."""
+"""The scripted baselines: random, wall-avoiding (all four walls right), coordinated lawnmower."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 from dronesearch.agents.baselines import (
     BASELINES,
-    SweepPolicy,
+    LawnmowerPolicy,
     baseline_team,
     make_baseline,
     safe_wall_margin_m,
@@ -75,7 +75,7 @@ def test_wall_avoiding_never_crashes_without_noise():
     assert rand["crashes"].sum() > 100
 
 
-def plan_bound(policy: SweepPolicy, cfg: WorldConfig) -> float:
+def plan_bound(policy: LawnmowerPolicy, cfg: WorldConfig) -> float:
     """Steps of one round of a drone's plan, from its waypoints: Manhattan distance between
     them plus the yaw steps of each turn (taken the long way when over 90 degrees), plus one
     step of rounding per leg."""
@@ -105,7 +105,7 @@ def plan_bound(policy: SweepPolicy, cfg: WorldConfig) -> float:
 )
 def test_sweep_finds_every_target_in_a_noiseless_world_in_the_planned_time(world):
     cfg = WorldConfig(**world, **NOISELESS, camera={"p_miss": 0.0}, n_targets=10)
-    team = baseline_team("sweep", cfg, PARAMS, seed=0)
+    team = baseline_team("lawnmower", cfg, PARAMS, seed=0)
     bound = max(plan_bound(p, cfg) for p in team.policies)
     out = play_episodes(cfg, team, 100, 100, seed=7)
     assert out["success"].all()
@@ -121,7 +121,7 @@ def test_sweep_strips_cover_the_whole_area(n_drones, shape):
     tol, r = PARAMS.sweep_lateral_tolerance_m, cfg.camera.range_m
     intervals = []
     for i in range(n_drones):
-        p = SweepPolicy(cfg, PARAMS, i, n_drones)
+        p = LawnmowerPolicy(cfg, PARAMS, i, n_drones)
         for v, facing in p.lines:
             assert PARAMS.sweep_wall_margin_m <= v <= p.v_len - PARAMS.sweep_wall_margin_m
             # what the pass sees for sure, with lateral drift up to the tolerance
@@ -156,16 +156,18 @@ def test_wall_avoiding_safe_never_crashes_where_wall_avoiding_does():
 
 
 def test_sweep_is_near_optimal_with_noise():
-    out = play_episodes(PAPER, baseline_team("sweep", PAPER, PARAMS, seed=0), 100, 100, seed=11)
+    out = play_episodes(PAPER, baseline_team("lawnmower", PAPER, PARAMS, seed=0), 100, 100, seed=11)
     assert out["crashes"].sum() == 0
     assert out["success"].mean() >= 0.98
     assert out["team_return"].mean() >= 2600  # the bound is 2700 - 0.3 n
 
 
 def test_sweep_plans_inside_a_geofence():
-    # With its 1 m margin the sweep would wait for ever at a pass end the fence refuses.
+    # With its 1 m margin the lawnmower would wait for ever at a pass end the fence refuses.
     fenced = PAPER.model_copy(update={"geofence_m": 1.6})
-    out = play_episodes(fenced, baseline_team("sweep", fenced, PARAMS, seed=0), 100, 100, seed=11)
+    out = play_episodes(
+        fenced, baseline_team("lawnmower", fenced, PARAMS, seed=0), 100, 100, seed=11
+    )
     assert out["success"].mean() >= 0.98
     assert out["team_return"].mean() >= 2600
 

@@ -79,7 +79,7 @@ def test_every_policy_meets_the_same_target_layouts():
     cfg = WorldConfig(max_steps=200)
     layouts = [
         play_episodes(cfg, baseline_team(name, cfg, PARAMS, seed=0), 20, 8, seed=2)["targets"]
-        for name in ("random", "wall_avoiding", "sweep")
+        for name in ("random", "wall_avoiding", "lawnmower")
     ]
     assert np.array_equal(layouts[0], layouts[1]) and np.array_equal(layouts[0], layouts[2])
     assert len({tuple(t.ravel()) for t in layouts[0]}) == 20  # a new layout every episode
@@ -126,20 +126,20 @@ def test_evaluate_run_writes_its_files(smoke_run):
     summary = evaluate_run(smoke_run, episodes=6)
     out = smoke_run / "eval"
     data = json.loads((out / "eval.json").read_text())
-    assert list(data["policies"]) == ["learned", "random", "wall_avoiding", "sweep"]
+    assert list(data["policies"]) == ["learned", "random", "wall_avoiding", "lawnmower"]
     assert data["episodes"] == 6 and data["deterministic"] is True
-    assert {c["b"] for c in data["comparisons"]} == {"random", "wall_avoiding", "sweep"}
-    assert data["policies"]["sweep"]["team_return"]["mean"] == pytest.approx(
-        summary["policies"]["sweep"]["team_return"]["mean"]
+    assert {c["b"] for c in data["comparisons"]} == {"random", "wall_avoiding", "lawnmower"}
+    assert data["policies"]["lawnmower"]["team_return"]["mean"] == pytest.approx(
+        summary["policies"]["lawnmower"]["team_return"]["mean"]
     )
     with (out / "episodes.csv").open() as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == 4 * 6 and {"policy", "episode", "team_return", "drone_1_return"} <= set(
         rows[0]
     )
-    sweep_rows = [r for r in rows if r["policy"] == "sweep"]
-    assert [float(r["team_return"]) for r in sweep_rows] == pytest.approx(
-        summary["per_episode"]["sweep"]["team_return"], abs=1e-3
+    lawnmower_rows = [r for r in rows if r["policy"] == "lawnmower"]
+    assert [float(r["team_return"]) for r in lawnmower_rows] == pytest.approx(
+        summary["per_episode"]["lawnmower"]["team_return"], abs=1e-3
     )
     for png in ("returns.png", "coverage.png"):
         with Image.open(out / png) as im:
@@ -149,7 +149,7 @@ def test_evaluate_run_writes_its_files(smoke_run):
 def test_evaluate_config_baselines_only(tmp_path):
     cfg = load_config(SMOKE)
     s = evaluate_config(cfg, None, 4, seed=0, deterministic=None, out_dir=None)
-    assert list(s["policies"]) == ["random", "wall_avoiding", "sweep"]
+    assert list(s["policies"]) == ["random", "wall_avoiding", "lawnmower"]
     assert not (tmp_path / "eval.json").exists()
     paper = evaluate_config(
         load_config(ROOT / "configs" / "paper.yaml"), ["random"], 2, 0, None, None
@@ -235,7 +235,7 @@ def test_cli_subprocess_good_and_bad(smoke_run, tmp_path):
         timeout=120,
     )
     assert good.returncode == 0, good.stderr
-    assert "learned" in good.stdout and "sweep" in good.stdout and (out / "eval.json").is_file()
+    assert "learned" in good.stdout and "lawnmower" in good.stdout and (out / "eval.json").is_file()
     empty = tmp_path / "empty"
     empty.mkdir()
     bad = subprocess.run(

@@ -36,12 +36,12 @@ def fake_run(root: Path, returns: list[float]) -> Path:
 
 
 def test_render_writes_the_same_episode_eval_plays(tmp_path, capsys):
-    out = tmp_path / "sweep.gif"
+    out = tmp_path / "lawnmower.gif"
     args = [
         "--config",
         str(SMOKE),
         "--policy",
-        "sweep",
+        "lawnmower",
         "--out",
         str(out),
         "--episode",
@@ -53,7 +53,7 @@ def test_render_writes_the_same_episode_eval_plays(tmp_path, capsys):
     cfg = load_config(SMOKE)
     ref = play_episodes(
         cfg.world,
-        baseline_team("sweep", cfg.world, cfg.baselines, cfg.seed),
+        baseline_team("lawnmower", cfg.world, cfg.baselines, cfg.seed),
         4,
         cfg.eval.n_worlds,
         cfg.eval.seed,
@@ -80,7 +80,7 @@ def test_render_mp4(tmp_path):
     [
         (["--policy", "greedy", "--out", "x.gif"], "unknown policy 'greedy'"),
         (["--policy", "learned", "--out", "x.gif"], "needs a run folder"),
-        (["--policy", "sweep", "--out", "x.avi"], ".gif or .mp4"),
+        (["--policy", "lawnmower", "--out", "x.avi"], ".gif or .mp4"),
     ],
 )
 def test_render_bad_input(tmp_path, capsys, args, message):

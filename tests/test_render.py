@@ -189,7 +189,7 @@ def test_demo_trains_evaluates_plots_and_renders(tmp_path):
     assert proc.returncode == 0, proc.stderr
     (run_dir,) = [p for p in out.iterdir() if p.is_dir()]
     assert (run_dir / "models").is_dir() and (run_dir / "eval" / "eval.json").is_file()
-    assert "learned" in proc.stdout and "sweep" in proc.stdout  # the comparison table
+    assert "learned" in proc.stdout and "lawnmower" in proc.stdout  # the comparison table
     assert iio.imread(out / "training.png").ndim == 3
     frames = iio.imread(out / "episode.gif", index=None)
     assert frames.ndim == 4 and frames.shape[0] >= 2
