@@ -34,10 +34,10 @@ from typing import Any
 
 import optuna
 from optuna.trial import TrialState
-from tqdm import tqdm
 
 from dronesearch.experiment.errors import TrainingInterruptedError, UserError
 from dronesearch.experiment.lock import folder_lock
+from dronesearch.experiment.progress import Progress
 from dronesearch.sweeps.backends import BACKENDS, make_backend
 from dronesearch.sweeps.study_spec import Study
 from dronesearch.sweeps.tune_report import best_trial, counts, write_report
@@ -114,8 +114,9 @@ def run_study(
             WorkerTask(study, study_dir, target, before["FAIL"] + target, i, total + i)
             for i in range(n)
         ]
-        bar = tqdm(total=target, initial=min(done, target), unit="trial", disable=not progress,
-                   desc=study.spec.name, dynamic_ncols=True)  # fmt: skip
+        # A bar on a terminal; in a file or a pipe, a line every 5% of the trials.
+        bar = Progress(target, initial=done, unit="trial", enabled=progress,
+                       desc=study.spec.name, dynamic_ncols=True)  # fmt: skip
         refresh = _refresher(opt, bar, target)
         try:
             if n == 1 and backend != "ray":
@@ -221,17 +222,19 @@ def _run_pool(
         raise KeyboardInterrupt
 
 
-def _refresher(opt: optuna.Study, bar: tqdm, target: int) -> Callable[[], None]:
+def _refresher(opt: optuna.Study, bar: Progress, target: int) -> Callable[[], None]:
     """A function that sets the bar to the trials done and the best value so far."""
 
     def refresh() -> None:
-        if bar.disable:
+        if not bar.shown:
             return
         now = counts(opt)
-        bar.n = min(now["COMPLETE"] + now["PRUNED"], target)
         best = best_trial(opt)
         best_text = f"{best.value:.1f} (#{best.number})" if best is not None else "-"
-        bar.set_postfix_str(f"best {best_text}, pruned {now['PRUNED']}, failed {now['FAIL']}")
+        bar.update_to(
+            min(now["COMPLETE"] + now["PRUNED"], target),
+            f"best {best_text}, pruned {now['PRUNED']}, failed {now['FAIL']}",
+        )
 
     return refresh
 

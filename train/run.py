@@ -51,6 +51,7 @@ from dronesearch.experiment.errors import (
     TrainingInterruptedError,
 )
 from dronesearch.experiment.lock import folder_lock
+from dronesearch.experiment.progress import Progress
 from dronesearch.experiment.records import MetricsLog
 from dronesearch.train.metrics import METRIC_KEYS, TeamBoard
 from dronesearch.train.summary import quick_eval
@@ -365,7 +366,8 @@ class _Trainer:
         ) from None
 
     # ------------------------------------------------------------------- progress bar
-    def _bar(self) -> tqdm:
+    def _bar(self) -> Progress:
+        """A bar on a terminal; in a file or a pipe a line every 5% (``experiment.progress``)."""
         tc, loop, coord = self.tc, self.loop, self.coord
         if tc.total_steps is not None:
             total, unit, n = tc.total_steps, "world-step", coord.world_steps
@@ -374,23 +376,21 @@ class _Trainer:
         else:
             total, unit, n = int(tc.time_budget_s or 0), "s", int(loop.elapsed_s)
         self._bar_unit = unit
-        return tqdm(
-            total=total, initial=min(n, total), unit=unit, disable=not self.progress,
-            dynamic_ncols=True, file=sys.stderr, desc=self.cfg.name, leave=True,
-            bar_format=BAR_FORMAT,
+        return Progress(
+            total, initial=n, unit=unit, desc=self.cfg.name, enabled=self.progress,
+            file=sys.stderr, dynamic_ncols=True, leave=True, bar_format=BAR_FORMAT,
         )  # fmt: skip
 
-    def _update_bar(self, bar: tqdm, res: Any, rate: float) -> None:
-        if bar.disable:
+    def _update_bar(self, bar: Progress, res: Any, rate: float) -> None:
+        if not self.progress:
             return
         unit = self._bar_unit
         value = {"world-step": self.coord.world_steps, "episode": self.loop.episodes}.get(
             unit, int(self.loop.elapsed_s)
         )
-        bar.update(min(value, int(bar.total or 0)) - int(bar.n))
         recent = list(self.returns)[-20:]
         ret = f"{sum(recent) / len(recent):.1f}" if recent else "-"
-        bar.set_postfix_str(f"return {ret}, {rate:,.0f} world-steps/s", refresh=False)
+        bar.update_to(value, f"team return {ret}, {rate:,.0f} world-steps/s")
 
     # ------------------------------------------------------------------------ the end
     def _finish(self) -> None:
