@@ -94,8 +94,19 @@ nav:
       - RELIABILITY.md
       - ECOSYSTEM.md
   - Results:
-      - REPRODUCTION.md
-      - BEYOND.md
+      - Overview: results/index.md
+      - "Fig. 5: training": results/fig5-training.md
+      - "Fig. 6: evaluation": results/fig6-evaluation.md
+      - "Fig. 7: team size": results/fig7-team-size.md
+      - "Fig. 8: targets": results/fig8-targets.md
+      - Table I settings: results/table1-settings.md
+      - What makes it learn: results/what-makes-it-learn.md
+      - Observation features: results/observation-features.md
+      - Parameter sharing: results/parameter-sharing.md
+      - Hyperparameter study: results/hyperparameter-study.md
+      - Uncertain worlds: results/uncertain-worlds.md
+      - Differences from the paper: results/differences-from-paper.md
+      - Running sweeps and studies: SWEEPS.md
   - Reference:
       - Config files: reference/config.md
       - Command line: reference/cli.md

@@ -3,7 +3,7 @@
 1. trains the packaged ``fast.yaml`` (the built-in config ``fast``: independent A2C per drone,
    64 worlds) for 4.5 M world-steps,
    3/4 of the config's 6 M, or ``--steps``: the whole demo took 3 min 56 s on 2 cores
-   (docs/REPRODUCTION.md, ``make demo``), and the config's learning-rate and
+   (``time make demo``, nothing else running), and the config's learning-rate and
    entropy schedules run over that shorter budget (sampled, 2637.1 against the lawnmower's
    2665.0). Another ``--config`` trains for its own budget unless ``--steps`` is given;
 2. evaluates the trained team against the random, wall-avoiding and lawnmower baselines on the

@@ -20,7 +20,7 @@ from dronesearch.sweeps.sweep import check_stale, stale_trials, tasks_for, trial
 
 EPILOG = """\
 A sweep file names a base config, a grid of key paths and values (cartesian product),
-fixed overrides and seeds; see configs/sweeps/ and docs/REPRODUCTION.md. SWEEP is a file
+fixed overrides and seeds; see configs/sweeps/ and docs/SWEEPS.md. SWEEP is a file
 or a built-in name (`dronesearch configs` lists them), e.g. sweeps/FOLDER/NAME. The sweep folder
 OUT/<name>/ holds one folder per trial, summary.csv, summary.json and plots. Rerunning the
 same command skips finished trials, retries failed ones and resumes interrupted ones.

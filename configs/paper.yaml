@@ -28,8 +28,8 @@ learner:
   gae_lambda: 1.0           # plain n-step return, as Algorithm 2
   ent_coef: 0.001           # lambda_H (lambda_pi = 1 is implicit in SB3's loss)
   vf_coef: 1.0              # lambda_v
-  # Not in the paper: SB3's A2C defaults (docs/REPRODUCTION.md, "Learner options the paper
-  # leaves open"; configs/sweeps/paper_ablation_*.yaml vary them).
+  # Not in the paper: SB3's A2C defaults (docs/results/table1-settings.md, "Learner options
+  # the paper leaves open"; configs/sweeps/paper/learner_*.yaml vary them).
   optimizer: null           # null: RMSprop (use_rms_prop's default, as A3C); adam | sgd
   loss_reduction: mean      # each loss term averaged over the batch; sum: Algorithm 2's
   max_grad_norm: 0.5        # gradient clipping; null: none

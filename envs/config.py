@@ -102,7 +102,7 @@ class ObservationConfig(StrictModel):
     it, a saw-tooth in [0, 1)) instead of staying at 1. A drone that stopped sweeping sees
     the value saturate and its observation repeat again (a greedy drone parked, turning its
     camera, turns for ever); wrapped, the value keeps changing. Measured, it did not stop the
-    drones parking (docs/REPRODUCTION.md, "Why greedy teams miss a target")."""
+    drones parking (why greedy drones park: docs/results/fig7-team-size.md)."""
     wall_distance_cap_m: float = Field(10.0, gt=0.0, le=10_000.0)
     """Wall distances are capped at this many metres and divided by it."""
 

@@ -220,7 +220,7 @@ class ObservationBuilder:
         )
         if self.reads_frontier:
             # The centres by default, even with wall probes: pointing a drone at a probe on the
-            # wall sent it out of the area (docs/REPRODUCTION.md, the wall probe).
+            # wall sent it out of the area (measured on the paper's world, 2 seeds of 2).
             probe = cfg.observation.frontier_target == "probe"
             aims = cell_probes(cfg) if probe else cell_centres(cfg)  # (cells, 2)
             self.aims_x, self.aims_y = aims[:, 0].copy(), aims[:, 1].copy()
