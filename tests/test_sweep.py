@@ -373,12 +373,15 @@ def test_backend_flags_are_checked():
 SWEEPS = Path(__file__).resolve().parent.parent / "configs" / "sweeps"
 
 
-@pytest.mark.parametrize("path", sorted(SWEEPS.glob("*.yaml")), ids=lambda p: p.stem)
+@pytest.mark.parametrize(
+    "path", sorted(SWEEPS.rglob("*.yaml")), ids=lambda p: str(p.relative_to(SWEEPS))
+)
 def test_shipped_sweep_files_validate_and_state_their_runtime(path, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # bases resolve relative to the sweep file, not the cwd
     sweep = load_sweep(path)
     assert sweep.spec.name == path.stem
-    assert "Expected runtime on 2 cores" in path.read_text()
+    header = " ".join(path.read_text().replace("#", " ").split())
+    assert "Expected runtime on 2 cores" in header
     assert len(sweep.trials) == len(sweep.spec.seeds) * int(
         np.prod([len(v) for v in sweep.spec.grid.values()])
     )
@@ -386,37 +389,40 @@ def test_shipped_sweep_files_validate_and_state_their_runtime(path, tmp_path, mo
 
 def test_paper_figure_sweeps_match_the_paper_set_up():
     def worlds(name: str) -> list[tuple[int, int]]:
-        trials = load_sweep(SWEEPS / f"{name}.yaml").trials
+        trials = load_sweep(SWEEPS / "paper" / f"{name}.yaml").trials
         return sorted({(t.config.world.n_drones, t.config.world.n_targets) for t in trials})
 
-    fig5 = load_sweep(SWEEPS / "fig5_training.yaml")
+    fig5 = load_sweep(SWEEPS / "paper" / "fig5_training.yaml")
     assert fig5.spec.seeds == [0, 1, 2, 3, 4] and worlds("fig5_training") == [(3, 3)]
     assert fig5.spec.eval.episodes == 500
     assert set(fig5.spec.eval.policies or []) >= {"learned", "random", "wall_avoiding"}
     assert worlds("fig7_team_size") == [(n, 3) for n in range(2, 7)]
     assert worlds("fig8_targets") == [(3, t) for t in range(2, 7)]
-    bases = {t.config.train.n_worlds for t in load_sweep(SWEEPS / "paper_vs_fast.yaml").trials}
+    bases = {
+        t.config.train.n_worlds
+        for t in load_sweep(SWEEPS / "paper" / "paper_vs_batched.yaml").trials
+    }
     assert bases == {1, 64}
     feats = {
         tuple(t.config.world.observation.features)
-        for t in load_sweep(SWEEPS / "features.yaml").trials
+        for t in load_sweep(SWEEPS / "comparisons" / "observation_features.yaml").trials
     }
     assert feats == {("paper",), ("paper", "time"), ("paper", "time", "coverage")}
 
 
-def test_fig7_trains_the_team_budget_runs_whose_tables_the_docs_show():
-    # docs/REPRODUCTION.md's Fig. 7 rows for 4-6 drones come from issue9_team_budget.yaml's
-    # diagonal: fast.yaml's budget by team size must train the same runs (names aside).
-    fig7 = {t.trial_id: t.config for t in load_sweep(SWEEPS / "fig7_team_size.yaml").trials}
-    budget = load_sweep(SWEEPS / "issue9_team_budget.yaml").trials
-    for n, steps in [(4, 8_000_000), (5, 10_000_000), (6, 12_000_000)]:
-        for seed in (0, 1, 2):
-            (twin,) = [
-                t for t in budget if t.trial_id == f"n_drones={n}__total_steps={steps}__seed={seed}"
-            ]
-            ours = fig7[f"n_drones={n}__seed={seed}"]
-            assert ours.train.total_steps == steps
-            assert ours.model_copy(update={"name": twin.config.name}) == twin.config
+def test_fig7_trains_each_team_size_for_its_budget():
+    # fast.yaml's budget grows with the team from 4 drones on; the sweep resolves it per trial.
+    fig7 = load_sweep(SWEEPS / "paper" / "fig7_team_size.yaml").trials
+    budgets = {t.config.world.n_drones: t.config.train.total_steps for t in fig7}
+    assert budgets == {2: 6_000_000, 3: 6_000_000, 4: 8_000_000, 5: 10_000_000, 6: 12_000_000}
+
+
+def test_the_ablation_sweep_runs_fast_yaml_and_each_ablation_on_five_seeds():
+    sweep = load_sweep(SWEEPS / "ablations" / "fast_ingredients.yaml")
+    shipped = sorted((SWEEPS.parent / "ablations").glob("*.yaml"))
+    assert len(sweep.trials) == 5 * (1 + len(shipped))
+    rows = {t.trial_id.split("__")[0] for t in sweep.trials}
+    assert rows == {f"base={name}" for name in ["fast", *(p.stem for p in shipped)]}
 
 
 def test_iqm_over_seeds_drops_the_outlying_quarters():

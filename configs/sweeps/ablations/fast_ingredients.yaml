@@ -1,8 +1,8 @@
-# What makes fast.yaml learn: today's fast.yaml and, per row, fast.yaml minus one ingredient
+# What makes fast.yaml learn: fast.yaml itself and, per row, fast.yaml minus one ingredient
 # (configs/ablations/*.yaml, each `base: ../fast.yaml` plus one change); 3 drones x 3 targets,
-# five seeds, each team evaluated greedily on 500 paired episodes beside the lawnmower.
-# Table: docs/results/what-makes-it-learn.md.
-# 35 trials of about 6 minutes of training; on 2 cores (--workers 2) about 2 hours:
+# five seeds, each team evaluated greedily on 500 paired episodes beside the lawnmower. Table:
+# docs/results/what-makes-it-learn.md. Expected runtime on 2 cores: 35 trials of about 6 minutes
+# of training (two side by side: about 9) plus 2 minutes of evaluation, about 3 hours.
 #   dronesearch sweep configs/sweeps/ablations/fast_ingredients.yaml --workers 2
 name: fast_ingredients
 description: "fast.yaml minus one ingredient per row, 3 x 3, five seeds"
@@ -18,4 +18,4 @@ grid:
 seeds: [0, 1, 2, 3, 4]
 eval:
   episodes: 500
-  policies: [learned, sweep]
+  policies: [learned, lawnmower]

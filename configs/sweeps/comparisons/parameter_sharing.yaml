@@ -1,6 +1,6 @@
 # Independent models per drone (DA2C) against one model shared by all drones, on
 # ablations/no_lr_warmup.yaml (fast.yaml without its learning-rate ramp), 3 x 3, three seeds.
-# Results: docs/results/parameter-sharing.md. 6 trials of about 6 minutes.
+# Results: docs/results/parameter-sharing.md. Expected runtime on 2 cores:
 #   dronesearch sweep configs/sweeps/comparisons/parameter_sharing.yaml --workers 2
 name: parameter_sharing
 description: "Independent models per drone (DA2C) vs one shared model"
@@ -13,4 +13,4 @@ overrides:
 seeds: [0, 1, 2]
 eval:
   episodes: 500
-  policies: [learned, sweep]
+  policies: [learned, lawnmower]

@@ -1,7 +1,9 @@
-# A learner option the paper leaves open, on paper.yaml (Table I): the training reward scale: 1 (raw, the paper) or 0.01.
-# Five seeds, 500 paired evaluation episodes. Results: docs/results/table1-settings.md.
+# A learner option the paper leaves open, on paper.yaml (Table I): the training reward scale: 1
+# (raw, the paper) or 0.01. Five seeds, 500 paired evaluation episodes. Results:
+# docs/results/table1-settings.md. Expected runtime on 2 cores: 10-15 trials of 2 to 9 minutes (a
+# team that crashes early ends its 500 episodes sooner) plus a minute of evaluation each.
 #   dronesearch sweep configs/sweeps/paper/learner_reward_scale.yaml --workers 2
-name: paper_learner_reward_scale
+name: learner_reward_scale
 description: "Table I (paper.yaml) with the training reward scale varied: 1 (raw, the paper), 0.01"
 base: ../../paper.yaml
 grid:
@@ -9,4 +11,4 @@ grid:
 seeds: [0, 1, 2, 3, 4]
 eval:
   episodes: 500
-  policies: [learned, random, wall_avoiding, wall_avoiding_safe, sweep]
+  policies: [learned, random, wall_avoiding, wall_avoiding_safe, lawnmower]

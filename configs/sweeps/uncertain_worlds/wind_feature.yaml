@@ -1,7 +1,9 @@
-# A world where a fixed plan breaks, a steady 0.3 m/s wind, observed: variants/paper_time_features.yaml trained in it,
-# evaluated on 500 paired episodes beside the baselines. Results: docs/results/uncertain-worlds.md.
+# A world where a fixed plan breaks, a steady 0.3 m/s wind, observed:
+# variants/paper_time_features.yaml trained in it, evaluated on 500 paired episodes beside the
+# baselines. Results: docs/results/uncertain-worlds.md. Expected runtime on 2 cores: 1 trial of
+# about 6 minutes.
 #   dronesearch sweep configs/sweeps/uncertain_worlds/wind_feature.yaml --workers 1
-name: uncertain_wind_feature
+name: wind_feature
 description: "paper_time_features.yaml trained with a steady 0.3 m/s wind blowing west, observing the wind"
 base: ../../variants/paper_time_features.yaml
 overrides:
@@ -10,4 +12,4 @@ overrides:
 seeds: [0]
 eval:
   episodes: 500
-  policies: [learned, random, wall_avoiding, sweep]
+  policies: [learned, random, wall_avoiding, lawnmower]
