@@ -56,7 +56,7 @@ def main(argv: list[str], prog: str = "dronesearch configs") -> int:
     if not entries:
         raise UserError(f"no built-in configs found in {CONFIGS_DIR} (a broken install?)")
     print(f"built-in configs, sweeps and studies in {CONFIGS_DIR}")
-    print("give a name to train, eval --config, sweep, tune or demo --config; .yaml optional")
+    print("a name goes wherever a config, sweep or study file does (train, eval --config, ...)")
     width = max(len(e.name) for e in entries)
     folder = None
     for entry in entries:

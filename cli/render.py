@@ -26,6 +26,7 @@ from dronesearch.eval.policies import (
     single_torch_thread,
 )
 from dronesearch.experiment import rundir
+from dronesearch.experiment.builtin import resolve_config
 from dronesearch.experiment.config import ExperimentConfig, add_set_argument, load_config
 from dronesearch.experiment.errors import UserError
 
@@ -34,7 +35,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     """The argument parser of ``dronesearch render``."""
     p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0] if __doc__ else "")
     p.add_argument("run_dir", nargs="?", type=Path, help="a run folder (for --policy learned)")
-    p.add_argument("--config", type=Path, help="a YAML config (baselines only)")
+    p.add_argument("--config", type=Path, help="a YAML config or built-in name (baselines only)")
     add_set_argument(p, " (with --config)")
     p.add_argument(
         "--policy",
@@ -86,7 +87,7 @@ def main(argv: list[str], prog: str = "dronesearch render") -> int:
         cfg = rundir.read_config(args.run_dir)
         name = args.policy or "learned"
     else:
-        cfg = load_config(args.config, args.overrides)
+        cfg = load_config(resolve_config(args.config), args.overrides)
         name = args.policy or "lawnmower"
     (name,) = check_policies([name], args.run_dir is not None, [name])
     team: TeamPolicy

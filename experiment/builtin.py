@@ -1,9 +1,10 @@
 """The built-in configs: the repository's ``configs/`` folder, shipped inside the package.
 
 Every command that takes a config, sweep or study file (``train CONFIG``, ``eval --config``,
-``sweep SWEEP``, ``tune STUDY``, ``demo --config``) passes it through ``resolve_config``, so
-it also accepts a *name*: a path relative to the packaged folder, ``.yaml`` optional
-(``fast``, ``ablations/no_frontier``, ``sweeps/paper/fig7_team_size``). A leading
+``render --config``, ``sweep SWEEP``, ``tune STUDY``, ``demo --config``) passes it through
+``resolve_config``, so it also accepts a *name*: a path relative to the packaged folder,
+``.yaml`` optional (``fast``, ``ablations/no_frontier``, ``sweeps/paper/fig7_team_size``,
+whatever the folder holds). A leading
 ``configs/`` is accepted too, so the repository's own command lines
 (``dronesearch train configs/smoke.yaml``) work from any folder once the package is
 installed. An existing file always wins over a name. The files keep their ``base:`` paths

@@ -148,7 +148,8 @@ def test_every_command_takes_a_name(capsys, tmp_path, monkeypatch):
     assert main(["tune", study, "--dry-run", "--out", str(tmp_path / "t")]) == 0
     capsys.readouterr()
     for argv in (["train", "fsat"], ["eval", "--config", "fsat"], ["sweep", "fsat"],
-                 ["tune", "fsat"], ["demo", "--config", "fsat"]):  # fmt: skip
+                 ["tune", "fsat"], ["demo", "--config", "fsat"],
+                 ["render", "--config", "fsat", "--out", str(tmp_path / "a.gif")]):  # fmt: skip
         assert main(argv) == 2, argv
         err = capsys.readouterr().err
         assert len(err.strip().splitlines()) == 1 and "'fast'" in err, argv
@@ -158,5 +159,5 @@ def test_every_command_takes_a_name(capsys, tmp_path, monkeypatch):
 def test_resolution_lives_in_one_function():
     """Every command module resolves through ``experiment.builtin.resolve_config``."""
     cli = Path(builtin.__file__).resolve().parents[1] / "cli"
-    for module in ("train", "eval", "sweep", "tune", "demo"):
+    for module in ("train", "eval", "render", "sweep", "tune", "demo"):
         assert "resolve_config(" in (cli / f"{module}.py").read_text(), module
