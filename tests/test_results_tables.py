@@ -216,7 +216,8 @@ def test_the_sampled_summary_takes_the_learned_columns_from_the_sampled_evaluati
     assert row["trial_id"] == "n_drones=5__seed=0"
     assert float(row["eval.learned.team_return.mean"]) == 2649.2
     assert float(row["eval.learned.success_rate"]) == 1.0
-    assert float(row["eval.sweep.team_return.mean"]) == 2665.9  # the same episodes' reference
+    # the same episodes' reference: a result with the old name `sweep` is read as lawnmower
+    assert float(row["eval.lawnmower.team_return.mean"]) == 2665.9
     assert row["world.n_drones"] == "5"
     table = subprocess.run(
         [sys.executable, str(TABLE), str(out), "world.n_drones", "--seeds", "0"],
