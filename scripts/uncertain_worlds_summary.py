@@ -37,7 +37,7 @@ OPTIONS = {
             ("fail_p0.001", "p = 0.001 / step"),
         ],
         "fail_d0_s50",
-        "uncertain_drone_failure",
+        "drone_failure",
     ),
     "targets": (
         "Moving targets (bounce)",
@@ -49,7 +49,7 @@ OPTIONS = {
             ("targets_walk_0.2", "walk 0.2 m/s"),
         ],
         "targets_bounce_0.2",
-        "uncertain_moving_targets",
+        "moving_targets",
     ),
     "wind": (
         "Wind (blowing west)",
@@ -61,7 +61,7 @@ OPTIONS = {
             ("wind_w0.3_gust0.2", "0.3 + gusts 0.2"),
         ],
         "wind_w0.3",
-        "uncertain_wind",
+        "wind",
     ),
 }
 POLICIES = ("learned", "lawnmower", "wall_avoiding", "random")
