@@ -11,6 +11,9 @@ strict: true
 hooks:
   - scripts/docs_hooks.py
 
+extra_css:
+  - stylesheets/extra.css
+
 theme:
   name: material
   features:

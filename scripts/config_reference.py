@@ -230,7 +230,7 @@ def default_text(field: FieldInfo) -> str:
         return "*required*"
     value = field.get_default(call_default_factory=True)
     if isinstance(value, BaseModel):
-        return "(its keys)"
+        return "—"
     return f"`{fmt(value)}`"
 
 
@@ -279,11 +279,12 @@ def walk(kind: str, section: Section) -> Iterator[tuple[Section, list[str]]]:
         links = ", ".join(f"[`{s.path}`{_variant_text(s)}](#{_sub_anchor(kind, s)})" for s in subs)
         if links:
             doc += f" See {links}."
-        allowed = ", ".join(f"`{fmt(v)}`" for v in literal_values(ann))
+        values = literal_values(ann)
+        allowed = ["one of " + ", ".join(f"`{fmt(v)}`" for v in values)] if values else []
         limits = "; ".join(bounds_text(field.metadata) + nested_bounds(ann))
+        limits = cell(limits) + ("; " if limits and allowed else "") + "".join(allowed)
         rows.append(
-            f"| `{path}` | `{kind_text}` | {default_text(field)} | {cell(limits)} | "
-            f"{allowed} | {cell(doc)} |"
+            f"| `{path}` | `{kind_text}` | {default_text(field)} | {limits} | {cell(doc)} |"
         )
         below += subs
     yield section, rows
@@ -315,10 +316,11 @@ def render(kinds: Sequence[FileKind] = KINDS) -> str:
             title = f"`{section.path}`{_variant_text(section)}" if section.path else "Top level"
             out.append(f"### {title} {{#{_sub_anchor(kind.title, section)}}}\n")
             out.append(f"{inspect.cleandoc(section.model.__doc__ or '')}\n")
-            out.append("| Key | Type | Default | Bounds | Allowed values | Description |")
-            out.append("| --- | --- | --- | --- | --- | --- |")
+            out.append('<div class="config-keys" markdown>\n')  # styled by extra.css
+            out.append("| Key | Type | Default | Allowed | Description |")
+            out.append("| --- | --- | --- | --- | --- |")
             out.extend(rows)
-            out.append("")
+            out.append("\n</div>\n")
     return "\n".join(out).rstrip() + "\n"
 
 

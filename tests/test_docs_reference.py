@@ -161,4 +161,4 @@ def test_a_leaf_field_without_a_docstring_fails_the_generation():
 
 def test_a_section_field_is_documented_by_its_model():
     page = config_reference.render([_kind(_Documented)])
-    assert "| `size` | `int` | `1` | ≥ 1 |  | How big. |" in page
+    assert "| `size` | `int` | `1` | ≥ 1 | How big. |" in page
