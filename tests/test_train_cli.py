@@ -147,7 +147,7 @@ def test_bad_input_exits_2_without_traceback(
 
 
 def test_print_config_shows_the_resolved_config_and_trains_nothing(tmp_path: Path) -> None:
-    inset = ROOT / "configs" / "ablations" / "fast_wall_inset.yaml"  # a base: chain
+    inset = ROOT / "configs" / "ablations" / "centre_probe.yaml"  # a base: chain
     proc = dronesearch(
         "train", str(inset), "--seed", "4", "--set", "world.n_drones=5", "--print-config",
         "--out", str(tmp_path / "runs"),
