@@ -87,15 +87,20 @@ markdown_extensions:
       anchor_linenums: true
   - pymdownx.inlinehilite
   - pymdownx.superfences
+  # docs/changelog.md includes the repository's CHANGELOG.md (one file, two places)
+  - pymdownx.snippets:
+      base_path: [.]
+      check_paths: true
 
 nav:
   - Home: index.md
   - Guide:
-      - ARCHITECTURE.md
-      - SIMULATOR.md
-      - LOCKSTEP.md
-      - RELIABILITY.md
-      - ECOSYSTEM.md
+      - Architecture: ARCHITECTURE.md
+      - Simulator: SIMULATOR.md
+      - Lockstep training: LOCKSTEP.md
+      - Sweeps and studies: SWEEPS.md
+      - Reliability: RELIABILITY.md
+      - Ecosystem: ECOSYSTEM.md
   - Results:
       - Overview: results/index.md
       - "Fig. 5: training": results/fig5-training.md
@@ -109,7 +114,6 @@ nav:
       - Hyperparameter study: results/hyperparameter-study.md
       - Uncertain worlds: results/uncertain-worlds.md
       - Differences from the paper: results/differences-from-paper.md
-      - Running sweeps and studies: SWEEPS.md
   - Reference:
       - Config files: reference/config.md
       - Command line: reference/cli.md
@@ -122,3 +126,4 @@ nav:
           - bench: reference/api/bench.md
           - sweeps: reference/api/sweeps.md
           - cli: reference/api/cli.md
+  - Changelog: changelog.md

@@ -76,6 +76,11 @@ COMMANDS: dict[str, tuple[str, list[str], int]] = {
         ],
         5,
     ),
+    "what makes it learn": (
+        "what-makes-it-learn.md",
+        [f"{RESULTS}/what-makes-it-learn/summary.csv", "base"],
+        2,
+    ),
     "parameter sharing": (
         "parameter-sharing.md",
         [
