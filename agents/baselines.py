@@ -44,7 +44,7 @@ BASELINES: tuple[BaselineName, ...] = get_args(BaselineName)
 """Names accepted by ``make_baseline``, in order."""
 
 RENAMED: dict[str, BaselineName] = {"sweep": "lawnmower"}
-"""Former baseline names -> today's: still accepted on input and read in old output files."""
+"""Former baseline names -> current names: still accepted on input and read in old output files."""
 
 _NOTED: set[str] = set()
 """Former names already noted on stderr by this process (``current_name``)."""
@@ -68,14 +68,14 @@ def current_name(name: object) -> object:
 
 
 AcceptsFormerNames = BeforeValidator(current_name)
-"""Field metadata: a baseline's former name is read as today's (with the one-line note)."""
+"""Field metadata: a baseline's former name is read as its current one (with the one-line note)."""
 
 
 def with_current_keys(data: Mapping[str, V]) -> dict[str, V]:
-    """``data`` keyed by today's baseline names (an old output file's ``sweep`` entry).
+    """``data`` keyed by the current baseline names (an old output file's ``sweep`` entry).
 
     Silent: the file is ours, not the user's input. A key present under both names keeps the
-    entry under today's name.
+    entry under current name.
     """
     out: dict[str, V] = {}
     for key, value in data.items():
@@ -339,7 +339,7 @@ def make_baseline(
 ) -> DronePolicy:
     """Build baseline ``name`` for drone ``drone`` of the team described by ``world``.
 
-    A former name (``RENAMED``) builds today's baseline.
+    A former name (``RENAMED``) builds the current baseline.
     """
     name = str(current_name(name))
     policy: RandomPolicy | LawnmowerPolicy
