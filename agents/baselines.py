@@ -53,7 +53,7 @@ V = TypeVar("V")
 
 
 def current_name(name: object) -> object:
-    """Today's name for a former baseline name, noted once per process on stderr.
+    """The current name for a former baseline name, noted once per process on stderr.
 
     Any other value comes back unchanged (to be checked by the caller, or by the field's type:
     ``AcceptsFormerNames`` runs this before a field's own validation).
@@ -75,7 +75,7 @@ def with_current_keys(data: Mapping[str, V]) -> dict[str, V]:
     """``data`` keyed by the current baseline names (an old output file's ``sweep`` entry).
 
     Silent: the file is ours, not the user's input. A key present under both names keeps the
-    entry under current name.
+    entry under the current name.
     """
     out: dict[str, V] = {}
     for key, value in data.items():
