@@ -6,6 +6,6 @@ errors) < ``train``, ``eval``, ``bench`` < ``sweeps`` < ``cli``. See docs/ARCHIT
 Importing the package registers the Gymnasium id ``DroneSearch-v0``.
 """
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"
 
 from dronesearch import envs as envs
