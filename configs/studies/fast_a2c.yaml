@@ -3,7 +3,7 @@
 # trained for 3 M world-steps and scored by its team acting greedily on 200 fresh episodes,
 # with median pruning on 3 intermediate evaluations of 50 episodes. Results:
 # docs/results/hyperparameter-study.md. About an hour on 2 cores:
-#   dronesearch tune configs/studies/fast_a2c.yaml --workers 2 --trials 40
+#   dronesearch tune configs/studies/fast_a2c.yaml --workers 2
 name: fast_a2c
 description: "DA2C learner settings on variants/sb3_a2c_defaults.yaml: learning rate and schedule, entropy and its decay, n_steps, GAE, advantage normalisation, worlds, widths"
 base: ../variants/sb3_a2c_defaults.yaml
@@ -26,7 +26,7 @@ space:
       - {pi: [200, 100], vf: [200, 100]}
       - {pi: [256, 256], vf: [256, 256]}
 trials: 30
-# Seed 1: the seed on which fast.yaml's greedy team did worst (2262 over 5 seeds' 2545).
+# Every trial trains on seed 1.
 seeds: [1]
 objective: {episodes: 200, deterministic: true, seed: 777}
 pruning: {evaluations: 3, episodes: 50, startup_trials: 3}

@@ -4,7 +4,7 @@
 # minutes.
 #   dronesearch sweep configs/sweeps/paper/paper_vs_batched.yaml
 name: paper_vs_batched
-description: "Table I settings (paper.yaml) vs batched settings (fast.yaml), 3 drones, 3 targets"
+description: "Table I settings (paper.yaml) vs batched settings (variants/sb3_a2c_defaults.yaml), 3 drones, 3 targets"
 grid:
   base: [../../paper.yaml, ../../variants/sb3_a2c_defaults.yaml]
 overrides:

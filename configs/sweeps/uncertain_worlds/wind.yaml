@@ -1,4 +1,4 @@
-# A world where a fixed plan breaks, a steady 0.3 m/s wind: variants/paper_time_features.yaml
+# A world where a fixed plan breaks (a steady 0.3 m/s wind): variants/paper_time_features.yaml
 # trained in it, evaluated on 500 paired episodes beside the baselines. Results:
 # docs/results/uncertain-worlds.md. Expected runtime on 2 cores: 3 trials of about 6 minutes.
 #   dronesearch sweep configs/sweeps/uncertain_worlds/wind.yaml --workers 1

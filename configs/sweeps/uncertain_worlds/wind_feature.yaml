@@ -1,4 +1,4 @@
-# A world where a fixed plan breaks, a steady 0.3 m/s wind, observed:
+# A world where a fixed plan breaks (a steady 0.3 m/s wind, observed):
 # variants/paper_time_features.yaml trained in it, evaluated on 500 paired episodes beside the
 # baselines. Results: docs/results/uncertain-worlds.md. Expected runtime on 2 cores: 1 trial of
 # about 6 minutes.
