@@ -134,8 +134,12 @@ def main() -> None:
         "crashes / ep. | lawnmower | learned / lawnmower | training time |"
     )
     print("| ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |")
-    for value in sorted(points):
-        print(row(value, sorted(points[value], key=lambda t: t["seed"])))
+    # a grid of whole configs (`base: [...]`) keeps the sweep's order and shows each config's
+    # file name without its folder; a grid of values is sorted by value
+    values = list(points) if args.key == "base" else sorted(points)
+    for value in values:
+        label = Path(value).stem if args.key == "base" else value
+        print(row(label, sorted(points[value], key=lambda t: t["seed"])))
     if args.plot:
         plot(points, args.key, mode, args.plot)
 
