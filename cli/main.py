@@ -3,7 +3,8 @@
 Each subcommand is a module of this package with a ``main(argv, prog) -> int``, imported
 only when it runs (``dronesearch --help`` does not load torch or matplotlib). A
 ``UserError`` (bad config, path, flag) becomes a one-paragraph message on stderr and exit
-status 2, never a traceback.
+status 2, never a traceback; a command stopped by a signal exits 128 + its number (130 for
+Ctrl-C, 143 for SIGTERM, 129 for SIGHUP).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
 from dronesearch import __version__
-from dronesearch.experiment.errors import UserError
+from dronesearch.experiment.errors import UserError, signal_of, stop_status
 
 
 class Command(NamedTuple):
@@ -65,9 +66,9 @@ def run_command(name: str, argv: Sequence[str]) -> int:
     except UserError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:  # Ctrl-C, or a stop signal a command turned into one
         print(f"{prog}: interrupted", file=sys.stderr)
-        return 130
+        return stop_status(signal_of(exc))  # 128 + the signal: 130, 143 (SIGTERM), 129
     except BrokenPipeError:  # `| head`: main() ends it quietly
         raise
     except OSError as exc:  # a full disk, a read-only file system, a vanished folder

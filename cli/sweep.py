@@ -1,7 +1,8 @@
 """``dronesearch sweep SWEEP.yaml``: run a grid of train+eval trials, locally or on Ray.
 
 Exit status: 0 when every trial is ok, 1 when some failed (they are in the summary with
-their errors; rerun to retry them), 2 for a bad sweep file or flag (nothing ran).
+their errors; rerun to retry them), 2 for a bad sweep file or flag (nothing ran), 128 + the
+signal's number when a signal stops it (130 SIGINT, 143 SIGTERM, 129 SIGHUP).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from pathlib import Path
 
 from dronesearch.cli.args import add_backend_args, bounded_float
 from dronesearch.experiment.builtin import resolve_config
+from dronesearch.experiment.errors import signal_of, stop_status
 from dronesearch.sweeps.backends import make_backend
 from dronesearch.sweeps.spec import Sweep, load_sweep
 from dronesearch.sweeps.sweep import check_stale, stale_trials, tasks_for, trial_state
@@ -24,7 +26,8 @@ fixed overrides and seeds; see configs/sweeps/ and docs/SWEEPS.md. SWEEP is a fi
 or a built-in name (`dronesearch configs` lists them), e.g. sweeps/FOLDER/NAME. The sweep folder
 OUT/<name>/ holds one folder per trial, summary.csv, summary.json and plots. Rerunning the
 same command skips finished trials, retries failed ones and resumes interrupted ones.
-Exit status: 0 all trials ok, 1 some failed, 2 bad sweep file or flag.
+Exit status: 0 all trials ok, 1 some failed, 2 bad sweep file or flag, 128 + N when
+signal N stops it (130 Ctrl-C, 143 SIGTERM, 129 SIGHUP; rerun to resume).
 """
 
 
@@ -87,13 +90,13 @@ def main(argv: list[str], prog: str = "dronesearch sweep") -> int:
 
     try:
         outcome = run_sweep(sweep, args.out, backend, only=only)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         print(
             f"{prog}: interrupted; running trials saved checkpoints where they could. "
             "Rerun the same command to resume.",
             file=sys.stderr,
         )
-        return 130
+        return stop_status(signal_of(exc))
     return 1 if outcome.failed else 0
 
 

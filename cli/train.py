@@ -5,7 +5,8 @@
     dronesearch train --resume RUN_DIR [--no-progress]
 
 Thin: parsing only; the work is ``train.run.train_run`` / ``resume_run``. Exit status 0 on
-success, 2 on bad input (config, flags, run folder) or a diverged run, 130 on Ctrl-C (after
+success, 2 on bad input (config, flags, run folder) or a diverged run, and 128 + the signal's
+number when a signal stops it: 130 on Ctrl-C (SIGINT), 143 on SIGTERM, 129 on SIGHUP (after
 saving a checkpoint and printing how to resume).
 """
 
@@ -21,7 +22,7 @@ from dronesearch.cli.args import seed_int
 from dronesearch.experiment import rundir
 from dronesearch.experiment.builtin import resolve_config
 from dronesearch.experiment.config import add_set_argument, load_config
-from dronesearch.experiment.errors import TrainingInterruptedError, UserError
+from dronesearch.experiment.errors import TrainingInterruptedError, UserError, stop_status
 from dronesearch.train.run import resume_run, train_run
 from dronesearch.train.summary import format_summary
 
@@ -99,7 +100,7 @@ def main(argv: list[str], prog: str = "dronesearch train") -> int:
             )
     except TrainingInterruptedError as exc:  # a plain Ctrl-C is the dispatcher's (cli.main)
         print(f"{prog}: {exc}", file=sys.stderr)
-        return 130
+        return stop_status(exc.signum)
     summary = rundir.read_summary(run_dir) or {}
     print(format_summary(summary))
     return 0

@@ -2,7 +2,8 @@
 
 Thin: parsing only; the work is ``sweeps.tune.run_study``. Exit status 0 when the study has
 its trials, 1 when none of them completed, 2 for a bad study file or flag (nothing ran),
-130 on Ctrl-C (rerun the same command to go on).
+128 + the signal's number when a signal stops it: 130 on Ctrl-C, 143 on SIGTERM, 129 on
+SIGHUP (rerun the same command to go on).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from pathlib import Path
 
 from dronesearch.cli.args import add_backend_args, bounded_int
 from dronesearch.experiment.builtin import resolve_config
+from dronesearch.experiment.errors import signal_of, stop_status
 from dronesearch.sweeps.backends import default_workers
 from dronesearch.sweeps.study_spec import CategoricalDist, FloatDist, IntDist, Study, load_study
 
@@ -77,13 +79,13 @@ def main(argv: list[str], prog: str = "dronesearch tune") -> int:
             study, args.out, workers=workers, trials=args.trials, backend=args.backend,
             address=args.address, progress=not args.no_progress,
         )  # fmt: skip
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         print(
             f"{prog}: interrupted; the interrupted trials are queued again. "
             "Rerun the same command to resume.",
             file=sys.stderr,
         )
-        return 130
+        return stop_status(signal_of(exc))
     return 0 if outcome.best_value is not None else 1
 
 

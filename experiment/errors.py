@@ -7,10 +7,64 @@ torch, so the thin CLIs can catch them cheaply.
 from __future__ import annotations
 
 import signal
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
+from types import FrameType
 
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 """Ctrl-C, ``kill`` and a closed terminal all stop a run or a sweep the same way."""
+
+
+def stop_status(signum: int = signal.SIGINT) -> int:
+    """The exit status of a command stopped by ``signum``: 128 + its number.
+
+    The convention shells, Slurm, Kubernetes and systemd read: SIGINT 130, SIGTERM 143,
+    SIGHUP 129, so the status says which signal stopped the command.
+    """
+    return 128 + int(signum)
+
+
+class StopSignal(KeyboardInterrupt):
+    """A stop signal (``STOP_SIGNALS``) interrupted the command; ``signum`` says which.
+
+    A ``KeyboardInterrupt``, so every path that cleans up on Ctrl-C cleans up on it too;
+    picklable (a worker can return it to its driver).
+    """
+
+    def __init__(self, signum: int = signal.SIGINT) -> None:
+        super().__init__(int(signum))
+        self.signum = int(signum)
+
+
+def signal_of(exc: BaseException) -> int:
+    """The signal that ``exc`` (a ``KeyboardInterrupt``) stands for: its own, else SIGINT."""
+    return int(getattr(exc, "signum", signal.SIGINT))
+
+
+@contextmanager
+def raise_on_stop_signals(before: Callable[[], None] | None = None) -> Iterator[None]:
+    """Turn each stop signal into ``StopSignal(signum)`` (after calling ``before``).
+
+    For the drivers of sweeps and studies; outside the main thread it does nothing (no
+    signal can be handled there).
+    """
+
+    def handler(signum: int, frame: FrameType | None) -> None:
+        if before is not None:
+            before()
+        raise StopSignal(signum)
+
+    try:
+        previous = {s: signal.signal(s, handler) for s in STOP_SIGNALS}
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        for s, old in previous.items():
+            signal.signal(s, old)
 
 
 class UserError(Exception):
@@ -22,10 +76,16 @@ class ConfigError(UserError):
 
 
 class TrainingInterruptedError(Exception):
-    """Ctrl-C stopped the run; ``checkpoint`` is where it can resume from (or None)."""
+    """A stop signal stopped the run; ``checkpoint`` is where it can resume from (or None).
 
-    def __init__(self, run_dir: Path, checkpoint: Path | None, saved: bool) -> None:
+    ``signum``: the signal that stopped it (the CLI exits ``stop_status(signum)``).
+    """
+
+    def __init__(
+        self, run_dir: Path, checkpoint: Path | None, saved: bool, signum: int = signal.SIGINT
+    ) -> None:
         self.run_dir, self.checkpoint, self.saved = run_dir, checkpoint, saved
+        self.signum = int(signum)
         if checkpoint is None:
             msg = f"interrupted before the first checkpoint; {run_dir} cannot be resumed"
         else:

@@ -22,19 +22,21 @@ that fails is recorded and does not stop the others. The trial function is injec
 from __future__ import annotations
 
 import functools
-import signal
 import time
 import traceback
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
+from contextlib import AbstractContextManager
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from types import FrameType
 from typing import Any
 
 from dronesearch.experiment import records, rundir
 from dronesearch.experiment.config import ExperimentConfig, as_resolved, diff_key_paths
-from dronesearch.experiment.errors import STOP_SIGNALS, TrainingInterruptedError, UserError
+from dronesearch.experiment.errors import (
+    TrainingInterruptedError,
+    UserError,
+    raise_on_stop_signals,
+)
 from dronesearch.experiment.lock import folder_lock
 from dronesearch.sweeps.backends import Backend, cap_torch_threads
 from dronesearch.sweeps.layout import (
@@ -137,7 +139,8 @@ def run_sweep(
 
     One driver per sweep folder (a lock). SIGINT, SIGTERM and SIGHUP stop the whole sweep:
     no new trial starts, running trials checkpoint and are recorded as interrupted, every
-    worker process ends, and ``KeyboardInterrupt`` is raised once the summary is written.
+    worker process ends, and ``StopSignal`` (a ``KeyboardInterrupt`` naming the signal) is
+    raised once the summary is written.
     """
     sweep_dir = Path(out) / sweep.spec.name
     every_task = tasks_for(sweep, sweep_dir, backend.threads)
@@ -226,27 +229,12 @@ def _done_elsewhere(every_task: list[TrialTask], tasks: list[TrialTask]) -> dict
     }
 
 
-@contextmanager
-def _stop_on_signals(sweep_dir: Path) -> Iterator[None]:
-    """Turn SIGINT, SIGTERM and SIGHUP into ``KeyboardInterrupt``.
+def _stop_on_signals(sweep_dir: Path) -> AbstractContextManager[None]:
+    """Turn SIGINT, SIGTERM and SIGHUP into ``StopSignal`` (a ``KeyboardInterrupt``).
 
     The folder is first marked as stopping, so that no worker starts another trial.
     """
-
-    def handler(signum: int, frame: FrameType | None) -> None:
-        (sweep_dir / STOP_FILE).touch()
-        raise KeyboardInterrupt
-
-    try:
-        previous = {s: signal.signal(s, handler) for s in STOP_SIGNALS}
-    except ValueError:  # not the main thread
-        yield
-        return
-    try:
-        yield
-    finally:
-        for s, old in previous.items():
-            signal.signal(s, old)
+    return raise_on_stop_signals(lambda: (sweep_dir / STOP_FILE).touch())
 
 
 def stale_trials(tasks: list[TrialTask]) -> dict[str, str]:

@@ -35,7 +35,13 @@ from typing import Any
 import optuna
 from optuna.trial import TrialState
 
-from dronesearch.experiment.errors import TrainingInterruptedError, UserError
+from dronesearch.experiment.errors import (
+    StopSignal,
+    TrainingInterruptedError,
+    UserError,
+    raise_on_stop_signals,
+    signal_of,
+)
 from dronesearch.experiment.lock import folder_lock
 from dronesearch.experiment.progress import Progress
 from dronesearch.sweeps.backends import BACKENDS, make_backend
@@ -118,11 +124,12 @@ def run_study(
         bar = Progress(target, initial=done, unit="trial", enabled=progress,
                        desc=study.spec.name, dynamic_ncols=True)  # fmt: skip
         refresh = _refresher(opt, bar, target)
-        try:
-            if n == 1 and backend != "ray":
-                run_worker(tasks[0], after_trial=refresh)
-            elif n > 0:
-                _run_pool(tasks, backend, address, refresh, log)
+        try:  # a stop signal becomes StopSignal here too (the CLI exits 128 + its number)
+            with raise_on_stop_signals():
+                if n == 1 and backend != "ray":
+                    run_worker(tasks[0], after_trial=refresh)
+                elif n > 0:
+                    _run_pool(tasks, backend, address, refresh, log)
         finally:
             refresh()
             bar.close()
@@ -177,11 +184,11 @@ def run_trial(
     except optuna.TrialPruned as exc:
         trial.set_user_attr("pruned", str(exc))
         opt.tell(trial, state=TrialState.PRUNED)
-    except (KeyboardInterrupt, TrainingInterruptedError):
+    except (KeyboardInterrupt, TrainingInterruptedError) as exc:
         trial.set_user_attr("error", "interrupted; queued again")
         opt.tell(trial, state=TrialState.FAIL)
         opt.enqueue_trial(trial.params, user_attrs={"retry_of": trial.number})
-        raise KeyboardInterrupt from None  # (picklable, unlike TrainingInterruptedError)
+        raise StopSignal(signal_of(exc)) from None  # (picklable, unlike the training error)
     except Exception as exc:  # a failing trial must not stop the study
         trial.set_user_attr("error", f"{type(exc).__name__}: {exc}")
         trial.set_user_attr("traceback", traceback.format_exc()[-4000:])
@@ -208,18 +215,18 @@ def _run_pool(
 
     thread = threading.Thread(target=poll, daemon=True)
     thread.start()
-    interrupted = False
+    interrupted: KeyboardInterrupt | None = None
     try:
         for task, outcome in pool.run(run_worker, tasks):
             if isinstance(outcome, KeyboardInterrupt):
-                interrupted = True
+                interrupted = outcome
             elif isinstance(outcome, BaseException):
                 log(f"worker {task.worker} died: {type(outcome).__name__}: {outcome}")
     finally:
         stop.set()
         thread.join()
-    if interrupted:  # Ctrl-C reached the workers (and maybe not this process)
-        raise KeyboardInterrupt
+    if interrupted is not None:  # a signal reached the workers (and maybe not this process)
+        raise StopSignal(signal_of(interrupted))
 
 
 def _refresher(opt: optuna.Study, bar: Progress, target: int) -> Callable[[], None]:

@@ -151,18 +151,35 @@ def test_out_is_a_file(tmp_path, capsys):
 
 
 # ------------------------------------------------------------------------- signals
-@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGHUP])
-def test_train_checkpoints_and_exits_130_on_sigterm_and_sighup(tmp_path, sig):
+# (signal, exit status): 128 + the signal's number, the convention schedulers read.
+STOPS = [
+    (signal.SIGINT, 130),
+    (signal.SIGTERM, 143),
+    (signal.SIGHUP, 129),
+]
+
+
+@pytest.mark.parametrize(("sig", "status"), STOPS, ids=[s.name for s, _ in STOPS])
+def test_train_checkpoints_exits_128_plus_the_signal_and_resumes(tmp_path, sig, status):
+    # The time budget ends the resumed run soon; the step budget is out of reach.
     cmd = [sys.executable, "-m", "dronesearch", "train", SMOKE, "--out", str(tmp_path),
-           "--no-progress", "--set", "train.total_steps=200000", *QUICK]  # fmt: skip
+           "--no-progress", "--set", "train.total_steps=2000000",
+           "--set", "train.time_budget_s=8", *QUICK]  # fmt: skip
     proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 120
     while time.time() < deadline and not any(tmp_path.glob("*/checkpoints/ckpt_*.pkl")):
         time.sleep(0.2)
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 130, err
+    assert proc.returncode == status, err
     assert "--resume" in err and "Traceback" not in err
+    (run,) = [p for p in tmp_path.iterdir() if rundir.is_run_dir(p)]
+    resumed = subprocess.run(
+        [sys.executable, "-m", "dronesearch", "train", "--resume", str(run), "--no-progress"],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert resumed.returncode == 0, resumed.stderr
+    assert rundir.run_status(run) == "completed"
 
 
 def test_a_stopped_sweep_leaves_no_process_and_records_interrupted(tmp_path):
@@ -181,7 +198,7 @@ def test_a_stopped_sweep_leaves_no_process_and_records_interrupted(tmp_path):
         time.sleep(0.2)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 130, err
+    assert proc.returncode == 143, err
     results = [json.loads(p.read_text()) for p in trials.glob("*/result.json")]
     assert results and all(r["status"] == "interrupted" for r in results)
     assert len([r for r in results if r.get("wall_time_s") is not None]) <= 1

@@ -9,8 +9,9 @@ models, and a summary with a quick evaluation.
 Exactness of resume: a checkpoint is taken only between iterations, holds the coordinator's
 whole ``state_dict()`` (models with optimizers, worlds, views, RNG states) and the loop state
 (episodes, metrics lines, elapsed time), so a resumed run writes the same ``metrics.jsonl``
-as an uninterrupted one (wall times aside). Ctrl-C therefore only raises a flag; the loop
-finishes its iteration, checkpoints and stops (a second Ctrl-C aborts at once, leaving the
+as an uninterrupted one (wall times aside). A stop signal (Ctrl-C, SIGTERM, SIGHUP) therefore
+only raises a flag; the loop finishes its iteration, checkpoints and stops with a
+``TrainingInterruptedError`` naming the signal (a second signal aborts at once, leaving the
 previous checkpoint).
 
 Hook: ``train_run(..., on_iteration=fn)`` (and ``resume_run``) calls ``fn(TrainProgress)``
@@ -47,8 +48,10 @@ from dronesearch.experiment import records, rundir
 from dronesearch.experiment.config import ExperimentConfig
 from dronesearch.experiment.errors import (
     STOP_SIGNALS,
+    StopSignal,
     TrainingDivergedError,
     TrainingInterruptedError,
+    signal_of,
 )
 from dronesearch.experiment.lock import folder_lock
 from dronesearch.experiment.progress import Progress
@@ -120,9 +123,10 @@ def train_run(
 ) -> Path:
     """Train a team from ``cfg`` in a new run folder (under ``out`` or exactly ``run_dir``).
 
-    Returns the run folder. Raises ``TrainingInterruptedError`` on Ctrl-C (after checkpointing)
-    and ``TrainingDivergedError`` (a ``UserError``) on NaN/inf. ``on_iteration`` is called
-    after every iteration (see the module docstring); whatever it raises stops the run.
+    Returns the run folder. Raises ``TrainingInterruptedError`` on a stop signal (after
+    checkpointing) and ``TrainingDivergedError`` (a ``UserError``) on NaN/inf.
+    ``on_iteration`` is called after every iteration (see the module docstring); whatever it
+    raises stops the run.
     """
     run_dir = run_dir if run_dir is not None else rundir.new_run_dir(cfg, out)
     with folder_lock(run_dir, "run folder"):
@@ -160,14 +164,17 @@ def resume_run(
 
 
 @contextmanager
-def _sigint_flag() -> Iterator[list[bool]]:
-    """Turn the first stop signal into a flag (checked between iterations); a second raises."""
-    flag = [False]
+def _sigint_flag() -> Iterator[list[int]]:
+    """Turn the first stop signal into a flag (checked between iterations); a second raises.
+
+    The flag is the number of the first signal (0 until one came), for the exit status.
+    """
+    flag = [0]
 
     def handler(signum: int, frame: FrameType | None) -> None:
         if flag[0]:
-            raise KeyboardInterrupt
-        flag[0] = True
+            raise StopSignal(flag[0])
+        flag[0] = signum
 
     try:
         previous = {s: signal.signal(s, handler) for s in STOP_SIGNALS}
@@ -236,8 +243,8 @@ class _Trainer:
             self._loop(metrics, board)
             try:
                 self._finish()
-            except KeyboardInterrupt:  # the budget's checkpoint is written: resume finishes
-                raise TrainingInterruptedError(self.run_dir, self.last_ckpt, saved=False) from None
+            except KeyboardInterrupt as exc:  # the budget's checkpoint is written: resume ends
+                raise self._stopped(False, signal_of(exc)) from None
         finally:
             metrics.close()
             if board is not None:
@@ -288,13 +295,17 @@ class _Trainer:
                     session_rate = (coord.world_steps - session_steps0) / max(now - t0, 1e-9)
                     self._update_bar(bar, res, session_rate)
                     if interrupted[0] and not finished:
-                        raise TrainingInterruptedError(self.run_dir, self.last_ckpt, saved=True)
+                        raise self._stopped(True, interrupted[0])
                     if self.on_iteration is not None:  # its time is not training time
                         t0 += self._call_hook(finished, self.last_ckpt if checkpointed else None)
-            except KeyboardInterrupt:  # second Ctrl-C: abort now, keep the last checkpoint
-                raise TrainingInterruptedError(self.run_dir, self.last_ckpt, saved=False) from None
+            except KeyboardInterrupt as exc:  # a second signal: abort now, keep the last one
+                raise self._stopped(False, signal_of(exc)) from None
             finally:
                 bar.close()
+
+    def _stopped(self, saved: bool, signum: int) -> TrainingInterruptedError:
+        """The error that ends a run stopped by ``signum`` (``saved``: a checkpoint now)."""
+        return TrainingInterruptedError(self.run_dir, self.last_ckpt, saved, signum)
 
     def _call_hook(self, finished: bool, checkpoint: Path | None) -> float:
         """Tell ``on_iteration`` where training stands (it may raise); returns its duration."""
