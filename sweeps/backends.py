@@ -7,6 +7,7 @@ if the worker itself died (the trial function records its own errors and does no
 * ``LocalBackend``: ``concurrent.futures.ProcessPoolExecutor`` with the ``spawn`` start
   method (no inherited threads or locks from the driver), one trial per worker, each worker
   limited to ``threads`` BLAS/OpenMP/torch threads so parallel trials do not fight for cores.
+  Stopped, it ends every worker and the processes they started (``stop_workers``).
 * ``SerialBackend``: in this process, one trial after another (tests, debugging).
 * ``RayBackend``: each trial is a Ray task with ``num_cpus=cpus_per_trial``; connects to a
   running cluster at ``address`` or starts a local Ray instance. Ray is an optional extra.
@@ -23,8 +24,10 @@ import os
 import signal
 import socket
 import sys
+import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from multiprocessing.connection import wait as mp_wait
 from typing import Any, Protocol, TypeVar
 
 from dronesearch.experiment.errors import UserError
@@ -97,12 +100,52 @@ def limit_threads(threads: int) -> None:
         torch.set_num_threads(threads)
 
 
-def stop_workers(pool: ProcessPoolExecutor) -> None:
-    """Send SIGINT once to every live worker of ``pool`` (a training run checkpoints on it)."""
-    for proc in list(getattr(pool, "_processes", {}).values()):  # no public API for this
-        if proc.is_alive() and proc.pid is not None:
+STOP_GRACE_S = 60.0
+"""How long a stopped driver waits for its workers to checkpoint and exit before killing them."""
+
+
+def stop_workers(pool: ProcessPoolExecutor, grace_s: float = STOP_GRACE_S) -> None:
+    """Stop every worker of ``pool`` and whatever they started, before the driver goes on.
+
+    Each live worker gets one SIGINT (a training run checkpoints on it and stops); the pool
+    is told to shut down, and the workers get ``grace_s`` seconds to exit. Then each
+    worker's process group (a worker leads its own, ``limit_threads``) is killed: a worker
+    still running (it ignored the SIGINT while starting up, or hangs) and any process a
+    worker started. A second stop signal meanwhile ends the wait at once. Why: the pool's
+    own shutdown waits only for the trials it knows about, and a signal that lands in one
+    of its threads can leave the driver gone and a worker behind.
+    """
+    procs = [p for p in list((getattr(pool, "_processes", None) or {}).values()) if p.pid]
+    for proc in procs:  # no public API for the pool's processes
+        if proc.is_alive():
             with contextlib.suppress(ProcessLookupError):
                 os.kill(proc.pid, signal.SIGINT)
+    manager = getattr(pool, "_executor_manager_thread", None)
+    pool.shutdown(wait=False, cancel_futures=True)  # idle workers get their sentinel
+    deadline = time.monotonic() + grace_s
+    try:
+        waiting = [p.sentinel for p in procs]
+        while waiting and time.monotonic() < deadline:
+            ready = mp_wait(waiting, timeout=min(0.5, max(0.0, deadline - time.monotonic())))
+            waiting = [s for s in waiting if s not in ready]
+    except KeyboardInterrupt:  # a second signal: no more waiting
+        pass
+    finally:
+        for proc in procs:
+            _kill_group(proc.pid)
+    if manager is not None:  # it notices the killed workers and ends
+        manager.join(timeout=10.0)
+
+
+def _kill_group(pgid: int) -> None:
+    """SIGKILL the process group ``pgid`` (a worker and its children), retried on a signal."""
+    while True:
+        try:
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.killpg(pgid, signal.SIGKILL)
+            return
+        except KeyboardInterrupt:  # one more signal: the kill still has to happen
+            continue
 
 
 def default_workers() -> int:
@@ -154,15 +197,18 @@ class LocalBackend:
         try:
             pending = {pool.submit(fn, t): t for t in tasks}
             while pending:
-                done, _ = wait(pending, return_when=FIRST_COMPLETED)
+                # A timeout, so that a signal that landed in one of the pool's threads is
+                # handled here within a moment, not when the next trial ends.
+                done, _ = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
                 for future in done:
                     task = pending.pop(future)
                     error = future.exception()
                     yield task, (error if error is not None else future.result())
         except BaseException:
             # Stopping (Ctrl-C, SIGTERM, SIGHUP, a closed generator): queued trials are
-            # dropped, running ones get one SIGINT (they checkpoint and stop), and the pool's
-            # processes are waited for, so none of the sweep outlives it.
+            # dropped, running ones get one SIGINT (they checkpoint and stop), and every
+            # worker ends (killed, with its process group, after a grace period), so no
+            # process of the sweep outlives it.
             for future in pending:
                 future.cancel()
             stop_workers(pool)

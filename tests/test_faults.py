@@ -6,6 +6,7 @@ the run folder holds afterwards.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -182,26 +183,89 @@ def test_train_checkpoints_exits_128_plus_the_signal_and_resumes(tmp_path, sig, 
     assert rundir.run_status(run) == "completed"
 
 
-def test_a_stopped_sweep_leaves_no_process_and_records_interrupted(tmp_path):
+def _session_processes(sid: int) -> list[str]:
+    """The live processes of session ``sid`` (the driver's, its workers', their children's).
+
+    The workers lead process groups of their own, so the session is what holds all of them.
+    Zombies are left out (a container's init may not reap an orphan's exit status).
+    """
+    try:
+        import psutil
+    except ImportError:
+        psutil = None
+    if psutil is not None:
+        found = []
+        for proc in psutil.process_iter(["pid", "status", "cmdline"]):
+            with contextlib.suppress(psutil.Error):
+                if os.getsid(proc.pid) == sid and proc.info["status"] != psutil.STATUS_ZOMBIE:
+                    found.append(f"{proc.pid} {' '.join(proc.info['cmdline'] or [])}")
+        return found
+    found = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            fields = (entry / "stat").read_text().rpartition(")")[2].split()
+            cmd = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:  # it ended meanwhile
+            continue
+        state, session = fields[0], int(fields[3])
+        if session == sid and state != "Z":
+            found.append(f"{entry.name} {cmd}")
+    return found
+
+
+# (workers, signal, exit status): the driver stops every worker it started before it exits.
+SWEEP_STOPS = [
+    (1, signal.SIGTERM, 143),
+    (2, signal.SIGTERM, 143),
+]
+
+
+@pytest.mark.parametrize(
+    ("workers", "sig", "status"),
+    SWEEP_STOPS,
+    ids=[f"{w}-workers-{s.name}" for w, s, _ in SWEEP_STOPS],
+)
+def test_a_stopped_sweep_leaves_no_process_and_resumes(tmp_path, workers, sig, status):
     sweep = tmp_path / "sweep.yaml"
-    sweep.write_text(
-        f"name: stop\nbase: {SMOKE}\noverrides:\n  train.total_steps: 400000\n"
-        "  train.final_eval_episodes: 0\n  train.tensorboard: false\n"
-        "seeds: [0, 1, 2]\neval:\n  enabled: false\n"
+    sweep.write_text(  # the time budget ends the rerun's trials soon; the steps are out of reach
+        f"name: stop\nbase: {SMOKE}\noverrides:\n  train.total_steps: 4000000\n"
+        "  train.time_budget_s: 20\n  train.final_eval_episodes: 0\n"
+        "  train.tensorboard: false\nseeds: [0, 1, 2]\neval:\n  enabled: false\n"
     )
-    cmd = [sys.executable, "-m", "dronesearch", "sweep", str(sweep), "--workers", "1",
+    cmd = [sys.executable, "-m", "dronesearch", "sweep", str(sweep), "--workers", str(workers),
            "--out", str(tmp_path / "out")]  # fmt: skip
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
+    )
     trials = tmp_path / "out" / "stop" / "trials"
-    deadline = time.time() + 120
-    while time.time() < deadline and not any(trials.glob("*/run/checkpoints/ckpt_*.pkl")):
-        time.sleep(0.2)
-    proc.send_signal(signal.SIGTERM)
-    _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 143, err
-    results = [json.loads(p.read_text()) for p in trials.glob("*/result.json")]
-    assert results and all(r["status"] == "interrupted" for r in results)
-    assert len([r for r in results if r.get("wall_time_s") is not None]) <= 1
-    leftover = subprocess.run(["pgrep", "-f", str(sweep)], capture_output=True, text=True)
-    assert leftover.stdout.strip() == "", "a process of the sweep survived it"
-    assert os.path.exists(trials)
+    try:
+        deadline = time.time() + 180
+        while time.time() < deadline and (
+            len({p.parents[2] for p in trials.glob("*/run/checkpoints/ckpt_*.pkl")}) < workers
+        ):  # every worker trains
+            time.sleep(0.2)
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=180)
+        deadline = time.time() + 10  # the pool's helper process ends with the driver's pipe
+        while _session_processes(proc.pid) and time.time() < deadline:
+            time.sleep(0.2)
+        left = _session_processes(proc.pid)
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+        for line in _session_processes(proc.pid):  # the workers' own groups
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(int(line.split()[0]), signal.SIGKILL)
+    assert proc.returncode == status, err
+    assert left == [], f"processes of the sweep survived it: {left}"
+    results = {p.parent.name: json.loads(p.read_text()) for p in trials.glob("*/result.json")}
+    assert results and all(r["status"] == "interrupted" for r in results.values())
+    stopped = [t for t, r in results.items() if r.get("wall_time_s") is not None]
+    assert 1 <= len(stopped) <= workers
+    rerun = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert rerun.returncode == 0, rerun.stderr
+    for trial in stopped:  # resumed from the checkpoint it saved when stopped
+        meta = json.loads((trials / trial / "run" / rundir.META).read_text())
+        assert meta.get("resumed_utc"), trial
