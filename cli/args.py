@@ -92,6 +92,19 @@ def add_backend_args(parser: argparse.ArgumentParser, unit: str) -> None:
     )
     parser.add_argument(
         "--address",
+        type=ray_address,
         default=None,
-        help="Ray cluster address, e.g. ray://head:10001 or auto (default: start a local Ray)",
+        help="Ray cluster address: auto, HOST:PORT or ray://HOST:PORT, e.g. ray://head:10001 "
+        "(default: start a local Ray)",
     )
+
+
+def ray_address(text: str) -> str:
+    """An argparse type: a Ray address (``sweeps.backends.check_address``), checked at once."""
+    from dronesearch.experiment.errors import UserError
+    from dronesearch.sweeps.backends import check_address  # lazy, as in add_backend_args
+
+    try:
+        return check_address(text)
+    except UserError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("--address ")) from None

@@ -21,6 +21,7 @@ import contextlib
 import logging
 import multiprocessing
 import os
+import re
 import signal
 import socket
 import sys
@@ -232,7 +233,7 @@ class RayBackend:
         if cpus_per_trial <= 0:
             raise UserError(f"--cpus-per-trial must be positive, got {cpus_per_trial}")
         if address is not None:
-            check_reachable(address)
+            check_reachable(check_address(address))
         self.address = address
         self.cpus_per_trial = cpus_per_trial
         self.workers = workers
@@ -253,8 +254,9 @@ class RayBackend:
             num_cpus = None if self.address else (self.workers or default_workers())
             try:
                 self._init(ray, num_cpus, threads)
-            except ConnectionError as exc:
-                raise UserError(f"cannot connect to Ray at {self.address}: {exc}") from None
+            except (ConnectionError, ValueError) as exc:  # no cluster there, an address Ray refuses
+                where = self.address or "a local instance"
+                raise UserError(f"cannot connect to Ray at {where}: {exc}") from None
         refs: dict[Any, T] = {}
         try:
             remote: Any = ray.remote(num_cpus=self.cpus_per_trial, max_retries=0)(_ray_call)
@@ -283,6 +285,22 @@ class RayBackend:
             configure_logging=True,
             runtime_env={"env_vars": thread_env(threads)},
         )
+
+
+RAY_ADDRESS_FORMS = "auto, HOST:PORT or ray://HOST:PORT (e.g. 127.0.0.1:6379, ray://head:10001)"
+_RAY_ADDRESS = re.compile(r"(ray://)?(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.-]+):(\d{1,5})")
+
+
+def check_address(address: str) -> str:
+    """``address`` if Ray can take it (``auto``, ``HOST:PORT``, ``ray://HOST:PORT``).
+
+    Checked before ``ray.init``, which answers a malformed address with a bare
+    ``ValueError`` (or retries an unreachable one for minutes).
+    """
+    match = _RAY_ADDRESS.fullmatch(address)
+    if address != "auto" and (match is None or not 0 < int(match.group(3)) < 65536):
+        raise UserError(f"--address {address!r} is not a Ray address; give {RAY_ADDRESS_FORMS}")
+    return address
 
 
 def check_reachable(address: str, timeout_s: float = 5.0) -> None:

@@ -44,7 +44,7 @@ from dronesearch.experiment.errors import (
 )
 from dronesearch.experiment.lock import folder_lock
 from dronesearch.experiment.progress import Progress
-from dronesearch.sweeps.backends import BACKENDS, make_backend
+from dronesearch.sweeps.backends import BACKENDS, check_address, make_backend
 from dronesearch.sweeps.study_spec import Study
 from dronesearch.sweeps.tune_report import best_trial, counts, write_report
 from dronesearch.sweeps.tune_storage import check_fingerprint, open_study, recover_stale
@@ -98,6 +98,8 @@ def run_study(
         raise UserError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
     if address is not None and backend != "ray":
         raise UserError("--address is for --backend ray")
+    if address is not None:
+        check_address(address)  # before the study folder is made
     workers = 1 if backend == "serial" else workers
     target = study.spec.trials if trials is None else trials
     if target < 1:

@@ -17,6 +17,7 @@ from dronesearch.cli.main import main
 ROOT = Path(__file__).resolve().parents[1]
 SMOKE = str(ROOT / "configs" / "smoke.yaml")
 FIG5 = str(ROOT / "configs" / "sweeps" / "fig5_training.yaml")
+STUDY = str(ROOT / "configs" / "studies" / "fast_a2c.yaml")
 
 # (id, argv with {out} and {cfg} placeholders, expected text in stderr)
 CASES: list[tuple[str, list[str], str]] = [
@@ -289,6 +290,27 @@ BEYOND = [  # braces doubled: the rows go through str.format
 ]
 CASES += BEYOND
 
+# A Ray address is checked before Ray starts: no cluster, no traceback (skipped without Ray).
+RAY_FORMS = "is not a Ray address; give auto, HOST:PORT or ray://HOST:PORT"
+RAY = [
+    (
+        "sweep-ray-address",
+        ["sweep", FIG5, "--backend", "ray", "--address", "not a host", "--out", "{out}"],
+        f"--address: 'not a host' {RAY_FORMS}",
+    ),
+    (
+        "sweep-ray-port",
+        ["sweep", FIG5, "--backend", "ray", "--address", "ray://head:70000", "--out", "{out}"],
+        f"'ray://head:70000' {RAY_FORMS}",
+    ),
+    (
+        "tune-ray-address",
+        ["tune", STUDY, "--backend", "ray", "--address", "not a host", "--out", "{out}"],
+        f"--address: 'not a host' {RAY_FORMS}",
+    ),
+]
+CASES += RAY
+
 
 def _files(folder: Path) -> dict[str, bytes]:
     return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
@@ -314,6 +336,13 @@ def test_bad_input_is_refused_cleanly(argv, needle, tmp_path, capsys, monkeypatc
     before = _files(tmp_path)
     if "{ro}" in " ".join(argv) and os.access(ro, os.W_OK):
         pytest.skip("the file mode does not stop this user (root) from writing")
+    if "ray" in argv:
+        ray = pytest.importorskip("ray", reason="Ray is not installed (the ray extra)")
+
+        def no_cluster(*args: object, **kwargs: object) -> None:
+            raise AssertionError("a bad --address must be refused before ray.init")
+
+        monkeypatch.setattr(ray, "init", no_cluster)
     args = [
         a.format(out=out, dup=dup, latin1=latin1, ro=ro, nobase=nobase, loop=loop) for a in argv
     ]
@@ -327,6 +356,25 @@ def test_bad_input_is_refused_cleanly(argv, needle, tmp_path, capsys, monkeypatc
     assert "Traceback" not in err
     assert _files(tmp_path) == before
     assert sum("error" in line for line in err.splitlines()) == 1  # one message, not a dump
+
+
+def test_an_address_ray_refuses_at_init_is_one_line(tmp_path, capsys, monkeypatch):
+    ray = pytest.importorskip("ray", reason="Ray is not installed (the ray extra)")
+    from dronesearch.sweeps import backends
+
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise ValueError("Invalid address format")
+
+    monkeypatch.setattr(backends, "check_reachable", lambda address: None)
+    monkeypatch.setattr(ray, "init", refuse)  # what Ray does with an address it cannot parse
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(f"name: ray\nbase: {SMOKE}\nseeds: [0]\neval:\n  enabled: false\n")
+    status = main(["sweep", str(sweep), "--backend", "ray", "--address", "head:6379",
+                   "--out", str(tmp_path / "out")])  # fmt: skip
+    err = capsys.readouterr().err
+    assert status == 2, err
+    assert "cannot connect to Ray at head:6379: Invalid address format" in err
+    assert "Traceback" not in err
 
 
 def test_there_are_many_cases():
