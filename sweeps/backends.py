@@ -105,11 +105,12 @@ STOP_GRACE_S = 60.0
 """How long a stopped driver waits for its workers to checkpoint and exit before killing them."""
 
 
-def stop_workers(pool: ProcessPoolExecutor, grace_s: float = STOP_GRACE_S) -> None:
+def stop_workers(pool: ProcessPoolExecutor, grace_s: float | None = None) -> None:
     """Stop every worker of ``pool`` and whatever they started, before the driver goes on.
 
     Each live worker gets one SIGINT (a training run checkpoints on it and stops); the pool
-    is told to shut down, and the workers get ``grace_s`` seconds to exit. Then each
+    is told to shut down, and the workers get ``grace_s`` seconds (default
+    ``STOP_GRACE_S``) to exit. Then each
     worker's process group (a worker leads its own, ``limit_threads``) is killed: a worker
     still running (it ignored the SIGINT while starting up, or hangs) and any process a
     worker started. A second stop signal meanwhile ends the wait at once. Why: the pool's
@@ -123,7 +124,7 @@ def stop_workers(pool: ProcessPoolExecutor, grace_s: float = STOP_GRACE_S) -> No
                 os.kill(proc.pid, signal.SIGINT)
     manager = getattr(pool, "_executor_manager_thread", None)
     pool.shutdown(wait=False, cancel_futures=True)  # idle workers get their sentinel
-    deadline = time.monotonic() + grace_s
+    deadline = time.monotonic() + (STOP_GRACE_S if grace_s is None else grace_s)
     try:
         waiting = [p.sentinel for p in procs]
         while waiting and time.monotonic() < deadline:

@@ -269,3 +269,45 @@ def test_a_stopped_sweep_leaves_no_process_and_resumes(tmp_path, workers, sig, s
     for trial in stopped:  # resumed from the checkpoint it saved when stopped
         meta = json.loads((trials / trial / "run" / rundir.META).read_text())
         assert meta.get("resumed_utc"), trial
+
+
+STUBBORN = """
+import os, signal, time
+from dronesearch.experiment.errors import raise_on_stop_signals
+from dronesearch.sweeps import backends
+
+
+def stubborn(task):
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # as a worker still starting up does
+    print(os.getpid(), flush=True)
+    time.sleep(600)
+    return {}
+
+
+if __name__ == "__main__":
+    backends.STOP_GRACE_S = 1.0
+    with raise_on_stop_signals():
+        for _ in backends.LocalBackend(workers=1).run(stubborn, [0]):
+            pass
+"""
+
+
+def test_a_worker_that_ignores_the_stop_is_killed_with_the_driver(tmp_path):
+    script = tmp_path / "stubborn.py"
+    script.write_text(STUBBORN)
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True,
+                            start_new_session=True)  # fmt: skip
+    try:
+        assert proc.stdout is not None
+        worker = int(proc.stdout.readline())
+        proc.send_signal(signal.SIGTERM)
+        proc.communicate(timeout=60)  # before: the driver waited for the worker's 600 s
+        deadline = time.time() + 10
+        while _session_processes(proc.pid) and time.time() < deadline:
+            time.sleep(0.2)
+        left = _session_processes(proc.pid)
+    finally:
+        for line in _session_processes(proc.pid):
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(int(line.split()[0]), signal.SIGKILL)
+    assert left == [], f"processes of the driver survived it: {left} (worker {worker})"
