@@ -16,7 +16,7 @@ from dronesearch.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[1]
 SMOKE = str(ROOT / "configs" / "smoke.yaml")
-FIG5 = str(ROOT / "configs" / "sweeps" / "fig5_training.yaml")
+FIG5 = str(ROOT / "configs" / "sweeps" / "paper" / "fig5_training.yaml")
 STUDY = str(ROOT / "configs" / "studies" / "fast_a2c.yaml")
 
 # (id, argv with {out} and {cfg} placeholders, expected text in stderr)
