@@ -79,7 +79,7 @@ COMMANDS: dict[str, tuple[str, list[str], int]] = {
     "what makes it learn": (
         "what-makes-it-learn.md",
         [f"{RESULTS}/what-makes-it-learn/summary.csv", "base", *FIVE_SEEDS],
-        2,
+        6,
     ),
     "parameter sharing": (
         "parameter-sharing.md",
