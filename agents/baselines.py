@@ -19,6 +19,9 @@ features only (by name, through ``envs.observation.feature_index``).
   with the camera turned perpendicular to the motion. It knows its drone index and the team
   size, which learners do not: it is the near-optimal reference. Its former name ``sweep`` is
   still read (``current_name``).
+* ``prior_lawnmower``: the lawnmower flying the passes of its band in order of the target
+  prior's mass (``world.targets_prior``; see ``LawnmowerPolicy``'s ``prior_order``): the
+  scripted reference for a world where targets are likelier in some places.
 """
 
 from __future__ import annotations
@@ -32,12 +35,15 @@ import numpy as np
 from pydantic import BeforeValidator
 
 from dronesearch.agents.config import BaselinesConfig
+from dronesearch.agents.prior_order import Pass, band_geometry, order_passes
 from dronesearch.agents.team import DronePolicy, ScriptedTeam
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import N_ACTIONS
 from dronesearch.envs.observation import feature_index
 
-BaselineName = Literal["random", "wall_avoiding", "wall_avoiding_safe", "lawnmower"]
+BaselineName = Literal[
+    "random", "wall_avoiding", "wall_avoiding_safe", "lawnmower", "prior_lawnmower"
+]
 """The baselines' names: the one list (configs, ``make_baseline`` and the commands use it)."""
 
 BASELINES: tuple[BaselineName, ...] = get_args(BaselineName)
@@ -162,11 +168,23 @@ class LawnmowerPolicy:
     only when the drift exceeds the tolerance. When the plan is done and targets remain, the
     drone starts it again.
 
+    ``prior_order`` (the ``prior_lawnmower`` baseline): each pass is responsible for one
+    strip of the band, and the passes are flown heaviest strip first by the target prior
+    (``world.targets_prior``) where that finds a target sooner on average, still alternating
+    direction (``agents.prior_order``). Targets are then found earlier where they are likelier;
+    on a uniform prior the plan is the lawnmower's, step for step. The prior is given as a
+    search-and-rescue planner is given one (as the drone index and the team size are).
+
     State: the waypoint index of each world, reset where ``episode_start`` is True.
     """
 
     def __init__(
-        self, world: WorldConfig, params: BaselinesConfig, drone: int, n_drones: int
+        self,
+        world: WorldConfig,
+        params: BaselinesConfig,
+        drone: int,
+        n_drones: int,
+        prior_order: bool = False,
     ) -> None:
         if not 0 <= drone < n_drones:
             raise ValueError(f"drone index {drone} out of range for a team of {n_drones}")
@@ -187,23 +205,30 @@ class LawnmowerPolicy:
         width = max(reach - 2 * self.tol_v, 0.5)
         lo, band = drone * self.v_len / n_drones, self.v_len / n_drones
         n_pass = max(1, math.ceil(band / width - 1e-9))
-        lines: list[tuple[float, int]] = []  # (v of the pass line, +1 looks to +v, -1 to -v)
+        passes: list[Pass] = []
         for j in range(n_pass):
             centre = lo + (j + 0.5) * band / n_pass
             line, facing = centre - reach / 2, +1
             if line < self.margin:
                 line, facing = centre + reach / 2, -1
-            lines.append((min(max(line, self.margin), self.v_len - self.margin), facing))
-        lines.sort()
+            line = min(max(line, self.margin), self.v_len - self.margin)
+            passes.append(
+                Pass(line, facing, (lo + j * band / n_pass, lo + (j + 1) * band / n_pass))
+            )
+        passes.sort(key=lambda p: (p.line, p.facing))
+        ends = (self.margin, self.u_len - self.margin)
+        if prior_order:
+            order = order_passes(band_geometry(world, drone, ends), passes)
+            passes = [passes[j] for j in order]
         self.band = (lo, lo + band)
-        self.lines = lines
+        self.passes = passes
+        lines = self.lines = [(p.line, p.facing) for p in passes]
         # A pass cannot see the corner between its line and the end wall on its looking
         # side (the sector's edge is fov/2 off the perpendicular). At each pass end (and at
         # the first pass start) the camera turns toward the end wall just enough for its
         # sector to meet the wall direction, then back: a few hover steps per pass.
         half = cam.fov_deg / 2
         look = math.radians(90.0 - min(half, 90.0 - half)) if params.sweep_corner_looks else 0.0
-        ends = (self.margin, self.u_len - self.margin)
         plan: list[tuple[float, float, float]] = []  # (u, v, yaw)
         for j, (v, facing) in enumerate(lines):
             start, end = (ends[0], ends[1]) if j % 2 == 0 else (ends[1], ends[0])
@@ -356,8 +381,9 @@ def make_baseline(
                 f"wall distances at {cap:.3g} m; raise world.observation.wall_distance_cap_m"
             )
         policy = WallAvoidingPolicy(world, margin, seed, drone)
-    elif name == "lawnmower":
-        policy = LawnmowerPolicy(world, params, drone, world.n_drones)
+    elif name in ("lawnmower", "prior_lawnmower"):
+        prior_order = name == "prior_lawnmower"
+        policy = LawnmowerPolicy(world, params, drone, world.n_drones, prior_order)
     else:
         raise ValueError(f"unknown baseline {name!r}; expected one of {', '.join(BASELINES)}")
     return policy

@@ -10,15 +10,17 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
+import numpy as np
 from pydantic import Field, StrictInt, field_validator, model_validator
 
+from dronesearch.envs.prior import TargetsPriorConfig, cell_masses
 from dronesearch.envs.strict import StrictModel
 
 MAX_COVERAGE_CELLS = 100_000
 """Every world keeps a coverage grid per drone; beyond this it outgrows memory and time."""
 
 FeatureName = Literal[
-    "paper", "time", "coverage", "frontier", "frontier_bearing", "stagnation", "wind"
+    "paper", "time", "coverage", "frontier", "frontier_bearing", "stagnation", "wind", "prior"
 ]
 CoverageProbe = Literal["centre", "wall"]
 FrontierTarget = Literal["centre", "probe"]
@@ -77,7 +79,7 @@ class ObservationConfig(StrictModel):
         default_factory=lambda: list[FeatureName](["paper"]), min_length=1
     )
     """Feature groups, in order: ``paper``, ``time``, ``coverage``, ``frontier``,
-    ``frontier_bearing``, ``stagnation``, ``wind``."""
+    ``frontier_bearing``, ``stagnation``, ``wind``, ``prior``."""
     coverage_cell_m: float = Field(5.0, ge=0.5, le=1000.0)
     """Side of one cell of the coverage memory grid, metres (60 x 45 m -> 12 x 9 cells)."""
     coverage_probe: CoverageProbe = "centre"
@@ -247,8 +249,8 @@ class WorldConfig(StrictModel):
     n_drones: int = Field(3, ge=1, le=64)
     """Team size."""
     n_targets: int = Field(3, ge=1, le=1024)
-    """Targets, placed uniformly at random in the area every episode (static unless
-    ``targets_motion`` moves them)."""
+    """Targets, placed at random in the area every episode: uniformly, or following
+    ``targets_prior`` (static unless ``targets_motion`` moves them)."""
     start: StartPattern = "corner"
     """Start pattern: ``corner`` (all drones together near the bottom-left corner, as the
     paper), ``random`` (uniform inside the margin), ``edge`` (spread along the south edge)."""
@@ -269,6 +271,10 @@ class WorldConfig(StrictModel):
     reward: RewardConfig = Field(default_factory=RewardConfig)
     observation: ObservationConfig = Field(default_factory=ObservationConfig)
     targets_motion: TargetMotionConfig = Field(default_factory=TargetMotionConfig)
+    targets_prior: TargetsPriorConfig | None = None
+    """Beyond the paper (``None``, uniform targets, by default): where targets are likely,
+    as Gaussian ``hot_spots`` or a ``file`` of cell masses (``envs.prior``). Targets are drawn
+    from it over the coverage cells; the ``prior`` feature and ``prior_lawnmower`` read it."""
     wind: WindConfig = Field(default_factory=WindConfig)
     failures: FailureConfig = Field(default_factory=FailureConfig)
 
@@ -284,6 +290,19 @@ class WorldConfig(StrictModel):
                 raise ValueError(
                     f"failures.scheduled.{i}.step = {f.step} is beyond max_steps = "
                     f"{self.max_steps}: the episode never gets there"
+                )
+        return self
+
+    @model_validator(mode="after")
+    def _hot_spots_in_the_area(self) -> WorldConfig:
+        prior = self.targets_prior
+        for i, spot in enumerate(prior.hot_spots if prior is not None else []):
+            x, y = spot.centre_m
+            if not (0 <= x <= self.area_width_m and 0 <= y <= self.area_height_m):
+                raise ValueError(
+                    f"targets_prior.hot_spots.{i}.centre_m = [{x:g}, {y:g}] lies outside the "
+                    f"{self.area_width_m:g} x {self.area_height_m:g} m area: x must be in "
+                    f"[0, {self.area_width_m:g}] and y in [0, {self.area_height_m:g}]"
                 )
         return self
 
@@ -352,6 +371,15 @@ class WorldConfig(StrictModel):
         cols = max(1, round(self.area_width_m / cell))
         rows = max(1, round(self.area_height_m / cell))
         return rows, cols
+
+    def prior_masses(self) -> np.ndarray:
+        """(rows, cols) share of the targets in each coverage cell, summing to 1.
+
+        The cells of ``grid_shape`` (row 0 at the south wall); ``targets_prior``'s masses, or
+        uniform without one.
+        """
+        rows, cols = self.grid_shape
+        return cell_masses(self.targets_prior, self.area_width_m, self.area_height_m, rows, cols)
 
     def max_team_return(self, steps: int) -> float:
         """Best possible team return if all targets are found in ``steps`` steps, no crash."""

@@ -21,6 +21,8 @@ open):
   rest of the episode: no moves, no camera, no step cost.
 * Episodes terminate when all targets are found or every drone is inoperative, and are
   truncated at ``max_steps``.
+* Beyond the paper, off by default: targets drawn from ``targets_prior`` (``envs.prior``: hot
+  spots or a file of cell masses) instead of uniformly over the area.
 * Beyond the paper, off by default: moving targets, wind and drone failures
   (``envs.dynamics``; the core builds them only for an option that is on).
 
@@ -42,6 +44,7 @@ from dronesearch.envs.camera import CoverageStencil, Sector
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.dynamics import WorldDynamics
 from dronesearch.envs.observation import ObservationBuilder, needs_coverage, observation_bounds
+from dronesearch.envs.prior import TargetSampler
 from dronesearch.envs.results import EPISODE_KEYS, StepResult, episode_stats
 from dronesearch.envs.state import StateBuilder, state_bounds
 
@@ -92,7 +95,7 @@ class BatchedSearchWorld:
     The config is read once, here: change it by building a new world.
     """
 
-    REBUILT_FROM_CONFIG = ("cfg", "_stencil", "_camera", "_observe", "_state")
+    REBUILT_FROM_CONFIG = ("cfg", "_stencil", "_camera", "_observe", "_state", "_targets_prior")
     """Attributes that are functions of the config alone (the camera test, the stencil, the
     observation and state builders): a checkpoint (``LockstepWorld.state_dict``) leaves them
     out and a resumed world keeps its own, so that a run saved by older code resumes with
@@ -140,6 +143,11 @@ class BatchedSearchWorld:
         self._ones_n = np.ones(cfg.n_drones)
         self._observe = ObservationBuilder(cfg)
         self._state = StateBuilder(cfg)
+        self._targets_prior = (
+            None
+            if cfg.targets_prior is None
+            else TargetSampler(cfg.prior_masses(), cfg.area_width_m, cfg.area_height_m)
+        )
         self.dynamics = WorldDynamics(cfg, n_worlds) if cfg.dynamic else None
         """Moving targets, wind, failures (``envs.dynamics``); None in the paper's world."""
         self._wind = None if self.dynamics is None else self.dynamics.wind
@@ -244,7 +252,11 @@ class BatchedSearchWorld:
         self.heading_cs[:, idx] = cs
         self.speed[idx] = 0.0
         self.operative[idx] = True
-        self.targets[idx] = self.layout_rng.uniform([0.0, 0.0], [w, h], size=(m, self.n_targets, 2))
+        if self._targets_prior is None:  # uniform: the same draw as before priors existed
+            size = (m, self.n_targets, 2)
+            self.targets[idx] = self.layout_rng.uniform([0.0, 0.0], [w, h], size=size)
+        else:
+            self.targets[idx] = self._targets_prior(self.layout_rng, (m, self.n_targets))
         self.found[idx] = False
         self.estimates[idx] = np.nan
         self.t[idx] = 0

@@ -45,7 +45,16 @@ round without sweeping anything new, so what it sees changes and it can learn to
 keeps counting once the drone has swept every cell).
 ``wind`` adds ``wind_east`` and ``wind_north`` in [-2, 2]: the wind blowing in the drone's
 world on the last step (``world.wind``: mean plus gust, m/s) / commanded speed, clipped; 0
-without wind. The test ``tests/test_observation.py`` checks this table against the code.
+without wind.
+``prior`` adds five values in [0, 1] from the target prior (``world.targets_prior``, uniform
+without one; ``envs.prior``) and this drone's own memory: ``prior_north``, ``prior_east``,
+``prior_south`` and ``prior_west``, the share of the prior mass of the cells it has not swept
+that lies in each quarter-plane around it (a cell is north if its centre is more north of the
+drone than east or west of it; 0 once nothing is left), and ``prior_unswept``, that mass
+itself (1 at the start less what the first look swept). The prior is information the team is
+given, as a search-and-rescue planner is; the quarters point a drone at the likely unswept
+places, the mass tells how much of the likely area it still has to see.
+The test ``tests/test_observation.py`` checks this table against the code.
 """
 
 from __future__ import annotations
@@ -57,6 +66,7 @@ import numpy as np
 
 from dronesearch.envs.camera import cell_centres, cell_probes
 from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.prior import PRIOR_FEATURES, prior_features
 
 
 class WorldArrays(Protocol):
@@ -123,7 +133,7 @@ BEARING_FEATURES: tuple[tuple[str, float, float], ...] = (
 """The ``frontier_bearing`` group: the direction to the nearest unswept cell, in the camera's
 frame."""
 
-MEMORY_GROUPS = frozenset({"coverage", "frontier", "frontier_bearing", "stagnation"})
+MEMORY_GROUPS = frozenset({"coverage", "frontier", "frontier_bearing", "stagnation", "prior"})
 """Feature groups read from each drone's swept-cell memory (the world keeps it for them)."""
 
 
@@ -172,6 +182,9 @@ def observation_layout(cfg: WorldConfig) -> list[FeatureSlot]:
         elif group == "wind":
             add("wind_east", group, -2.0, 2.0)
             add("wind_north", group, -2.0, 2.0)
+        elif group == "prior":
+            for name, low, high in PRIOR_FEATURES:
+                add(name, group, low, high)
     return slots
 
 
@@ -228,6 +241,9 @@ class ObservationBuilder:
             self.inv_cells = np.float32(1.0 / len(aims))
             self.far = np.float32(1e12)  # beyond any squared distance inside the area
             self.tiny = np.float32(1e-12)
+        if "prior" in cfg.observation.features:
+            self.prior_masses = cfg.prior_masses().ravel()  # row-major, as the coverage cells
+            self.prior_centres = cell_centres(cfg)
 
     def __call__(self, world: WorldArrays, worlds: np.ndarray | None = None) -> np.ndarray:
         """Observations of all worlds, or of the worlds in the index array ``worlds``."""
@@ -275,6 +291,13 @@ class ObservationBuilder:
                 wind = np.clip(world.wind_mps[sel] * self.inv_speed, -self.two, self.two)
                 out[..., i : i + 2] = wind[:, None, :]
                 i += 2
+            elif group == "prior":
+                assert world.coverage is not None
+                cov = world.coverage[sel]
+                n_prior = len(PRIOR_FEATURES)
+                masses, centres = self.prior_masses, self.prior_centres
+                out[..., i : i + n_prior] = prior_features(masses, centres, cov, pos)
+                i += n_prior
         return out
 
     def _frontier(self, coverage: np.ndarray, pos: np.ndarray) -> np.ndarray:

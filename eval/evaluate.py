@@ -24,9 +24,15 @@ from dronesearch.experiment import records, rundir
 from dronesearch.experiment.config import ExperimentConfig, apply_override, validate_config
 from dronesearch.experiment.errors import UserError
 
-RUN_WORLD_OPTIONS = ("world.targets_motion", "world.wind", "world.failures")
+RUN_WORLD_OPTIONS = (
+    "world.targets_motion",
+    "world.wind",
+    "world.failures",
+    "world.targets_prior",
+)
 """The sections ``--set`` may change when a trained run is evaluated (``evaluate_run``): the
-dynamics beyond the paper, which leave the team's observation and action spaces as they were."""
+dynamics beyond the paper and where targets are likely, which leave the team's observation
+and action spaces as they were."""
 
 
 def evaluate_config(
@@ -174,8 +180,8 @@ def changed_world(cfg: ExperimentConfig, overrides: list[str], source: str) -> E
         if not any(key == p or key.startswith(p + ".") for p in RUN_WORLD_OPTIONS):
             raise UserError(
                 f"--set {item!r}: a trained run is evaluated in its own world except for "
-                f"the dynamics beyond the paper; allowed keys: {', '.join(RUN_WORLD_OPTIONS)} "
-                "and their fields"
+                "the dynamics beyond the paper and the target prior; allowed keys: "
+                f"{', '.join(RUN_WORLD_OPTIONS)} and their fields"
             )
     data = cfg.to_dict()
     for item in overrides:

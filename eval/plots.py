@@ -21,6 +21,7 @@ LABELS = {
     "wall_avoiding": "wall-avoiding\n(collision-free)",
     "wall_avoiding_safe": "wall-avoiding\n(safe margin)",
     "lawnmower": "lawnmower (scripted)",
+    "prior_lawnmower": "prior lawnmower\n(scripted)",
 }
 
 

@@ -213,6 +213,7 @@ def _read_with_bases(path: Path, chain: list[Path]) -> dict[str, Any]:
     """``path``'s data over its base's; ``chain`` collects the files read, this one first."""
     data = read_yaml(path)
     chain.append(path)
+    resolve_files(data, path.parent)
     base = data.pop(BASE_KEY, None)
     if base is None:
         return data
@@ -232,6 +233,25 @@ def _read_with_bases(path: Path, chain: list[Path]) -> dict[str, Any]:
             raise
         raise ConfigError(f"{path}: base: {base!r}: {exc}") from None
     return merge_over(under, data)
+
+
+FILE_KEYS = (("world", "targets_prior", "file"), ("train", "world", "targets_prior", "file"))
+"""Key paths of the config values that name a file (``world.targets_prior.file``)."""
+
+
+def resolve_files(data: dict[str, Any], folder: Path) -> None:
+    """Make the relative file paths of ``data`` (``FILE_KEYS``) absolute from ``folder``, in place.
+
+    A config file names a file relative to its own folder, as ``base:`` does, so it means the
+    same from any working directory; the absolute path is what the resolved config keeps.
+    """
+    for keys in FILE_KEYS:
+        node: Any = data
+        for key in keys[:-1]:
+            node = node.get(key) if isinstance(node, dict) else None
+        value = node.get(keys[-1]) if isinstance(node, dict) else None
+        if isinstance(value, str) and value.strip() and not Path(value).expanduser().is_absolute():
+            node[keys[-1]] = str((folder / value).resolve())
 
 
 def resolve_base(base: str, named_in: Path) -> Path:

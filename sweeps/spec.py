@@ -43,6 +43,7 @@ from dronesearch.experiment.config import (
     read_config_data,
     read_yaml,
     resolve_base,
+    resolve_files,
     validate_config,
 )
 from dronesearch.experiment.errors import ConfigError
@@ -204,6 +205,7 @@ def expand(spec: SweepSpec, path: Path) -> list[Trial]:
             for key, value in params.items():
                 if key != BASE_KEY:
                     _set_path(data, key, value, f"{path}: grid")
+            resolve_files(data, path.parent)  # a file the sweep file names: relative to it
             data["seed"] = seed
             data["name"] = spec.name
             config = validate_config(

@@ -39,6 +39,7 @@ from dronesearch.experiment.config import (
     read_config_data,
     read_yaml,
     resolve_base,
+    resolve_files,
     validate_config,
 )
 from dronesearch.experiment.errors import ConfigError
@@ -246,6 +247,7 @@ def load_study(path: str | Path) -> Study:
     data = read_config_data(resolve_base(spec.base, path)) if spec.base is not None else {}
     for key, value in spec.overrides.items():
         _set_path(data, key, value, f"{path}: overrides")
+    resolve_files(data, path.parent)  # a file the study file names: relative to it
     study = Study(spec=spec, path=path, text=path.read_text(), base_data=data)
     base = trial_config(study, {}, spec.seeds[0], f"{path}: base with overrides")
     if spec.prunes and base.train.total_steps is None:
@@ -282,6 +284,7 @@ def trial_config(
     data = copy.deepcopy(study.base_data)
     for key, value in params.items():
         _set_path(data, key, value, source)
+    resolve_files(data, study.path.parent)
     data["seed"] = seed
     data["name"] = study.spec.name
     cfg = validate_config(data, source=source, set_keys=[*study.spec.overrides, *params])
