@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -70,6 +71,7 @@ from dronesearch.agents.lockstep import (
     set_global_rng_state,
 )
 from dronesearch.agents.masked import MaskedRolloutBuffer, NonFiniteError
+from dronesearch.agents.phases import PhaseClock
 from dronesearch.agents.resume import identity_today, model_counters, restore_model, save_model
 from dronesearch.agents.team import DronePolicy, LearnedTeam, MixedTeam, TeamPolicy
 from dronesearch.envs.config import WorldConfig
@@ -127,7 +129,8 @@ class Coordinator:
     Attributes: ``models`` (SB3 models, one per learning drone in drone order, or the one
     shared model), ``names`` (``drone_{i}`` or ``shared``: file and TensorBoard prefixes),
     ``learner_drones``, ``ticks``, ``world_steps``, ``iteration``, ``n_worlds``,
-    ``model_seeds``, ``world_seed``, ``joint`` (the ``LockstepWorld``), ``summary_writer``.
+    ``model_seeds``, ``world_seed``, ``joint`` (the ``LockstepWorld``), ``summary_writer``,
+    ``phases`` (an ``agents.phases.PhaseClock``: the wall time of act, world, store, update).
     ``state_dict``/``load_state_dict`` are meant to be called between iterations.
     """
 
@@ -156,6 +159,7 @@ class Coordinator:
         self._setup_rng(outside)
         self.ticks = 0
         self.iteration = 0
+        self.phases = PhaseClock()
 
     # ------------------------------------------------------------------------------ set-up
     def _setup_team(self, teammates: dict[int, DronePolicy] | None) -> dict[int, DronePolicy]:
@@ -307,11 +311,13 @@ class Coordinator:
         return out
 
     def _tick(self, episodes: list[dict[str, Any]]) -> None:
+        clock, t = self.phases, time.perf_counter()
         proposals = []
         for lrn, (a, values, log_probs) in zip(self._learners, self._act(), strict=True):
             mask = lrn.env.active  # operative at the start of the step: the transition counts
             lrn.env.step_async(a)
             proposals.append((a, values, log_probs, mask))
+        t = clock.lap("act", t)
         for k, (lrn, (a, values, log_probs, mask)) in enumerate(
             zip(self._learners, proposals, strict=True)
         ):
@@ -319,7 +325,9 @@ class Coordinator:
             assert isinstance(new_obs, np.ndarray)
             if k == 0:
                 self._after_world_step(episodes)
+            t = clock.lap("world", t)
             self._store(lrn, a, values, log_probs, mask, new_obs, rewards, dones, infos)
+            t = clock.lap("store", t)
 
     def _after_world_step(self, episodes: list[dict[str, Any]]) -> None:
         res = self.joint.last
@@ -375,8 +383,11 @@ class Coordinator:
 
     def update(self, names: list[str] | None = None) -> dict[str, float]:
         """Returns/advantages and one ``train()`` of each model (of ``names`` only if given)."""
+        start = time.perf_counter()
         with self._own_rng():
-            return self._update(names)
+            losses = self._update(names)
+        self.phases.lap("update", start)
+        return losses
 
     def _update(self, names: list[str] | None) -> dict[str, float]:
         self.iteration += 1
