@@ -15,7 +15,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
 CONFIG = re.compile(
-    r"(?<![\w/])(?:configs/)?((?:sweeps|ablations|variants|studies)(?:/[\w.-]+)+\.yaml)"
+    r"(?<![\w/])(?:configs/)?((?:sweeps|ablations|variants|studies|worlds)(?:/[\w.-]+)+\.yaml)"
 )
 """A config path as the docs write it, e.g. ``configs/sweeps/paper/fig7_team_size.yaml``."""
 SCRIPT = re.compile(r"python ((?:scripts|docs)/[\w/.-]+\.py)")
