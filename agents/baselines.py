@@ -19,9 +19,8 @@ features only (by name, through ``envs.observation.feature_index``).
   with the camera turned perpendicular to the motion. It knows its drone index and the team
   size, which learners do not: it is the near-optimal reference. Its former name ``sweep`` is
   still read (``current_name``).
-* ``prior_lawnmower``: the lawnmower flying the passes of its band in order of the target
-  prior's mass (``world.targets_prior``; see ``LawnmowerPolicy``'s ``prior_order``): the
-  scripted reference for a world where targets are likelier in some places.
+* ``prior_lawnmower``: the lawnmower flying its passes heaviest first by the target prior
+  (``world.targets_prior``; ``LawnmowerPolicy``'s ``prior_order``), where that finds sooner.
 """
 
 from __future__ import annotations
@@ -168,12 +167,10 @@ class LawnmowerPolicy:
     only when the drift exceeds the tolerance. When the plan is done and targets remain, the
     drone starts it again.
 
-    ``prior_order`` (the ``prior_lawnmower`` baseline): each pass is responsible for one
-    strip of the band, and the passes are flown heaviest strip first by the target prior
-    (``world.targets_prior``) where that finds a target sooner on average, still alternating
-    direction (``agents.prior_order``). Targets are then found earlier where they are likelier;
-    on a uniform prior the plan is the lawnmower's, step for step. The prior is given as a
-    search-and-rescue planner is given one (as the drone index and the team size are).
+    ``prior_order`` (``prior_lawnmower``): each pass sweeps one strip of the band; the passes
+    are flown heaviest strip first by the target prior where that finds a target sooner on
+    average (``agents.prior_order``), so targets are found earlier where they are likelier. On a
+    uniform prior the plan is the lawnmower's, step for step.
 
     State: the waypoint index of each world, reset where ``episode_start`` is True.
     """
@@ -212,9 +209,8 @@ class LawnmowerPolicy:
             if line < self.margin:
                 line, facing = centre + reach / 2, -1
             line = min(max(line, self.margin), self.v_len - self.margin)
-            passes.append(
-                Pass(line, facing, (lo + j * band / n_pass, lo + (j + 1) * band / n_pass))
-            )
+            strip = (lo + j * band / n_pass, lo + (j + 1) * band / n_pass)
+            passes.append(Pass(line, facing, strip))
         passes.sort(key=lambda p: (p.line, p.facing))
         ends = (self.margin, self.u_len - self.margin)
         if prior_order:
@@ -382,8 +378,7 @@ def make_baseline(
             )
         policy = WallAvoidingPolicy(world, margin, seed, drone)
     elif name in ("lawnmower", "prior_lawnmower"):
-        prior_order = name == "prior_lawnmower"
-        policy = LawnmowerPolicy(world, params, drone, world.n_drones, prior_order)
+        policy = LawnmowerPolicy(world, params, drone, world.n_drones, name == "prior_lawnmower")
     else:
         raise ValueError(f"unknown baseline {name!r}; expected one of {', '.join(BASELINES)}")
     return policy

@@ -287,6 +287,26 @@ BEYOND = [  # braces doubled: the rows go through str.format
         ],
         "scheduled names a drone twice",
     ),
+    (
+        "prior-spot-outside",
+        [
+            "train",
+            SMOKE,
+            "--set",
+            "world.targets_prior={{hot_spots: [{{centre_m: [25, 5], sigma_m: 2}}]}}",
+        ],
+        "targets_prior.hot_spots.0.centre_m = [25, 5] lies outside the 20 x 15 m area",
+    ),
+    (
+        "prior-file-missing",
+        ["eval", "--config", SMOKE, "--set", "world.targets_prior.file={out}/nope.npy"],
+        "/nope.npy' is not allowed: no such file (looked for ",
+    ),
+    (
+        "prior-eval-policy",
+        ["eval", "--config", SMOKE, "--policies", "prior_lawnmover"],
+        "unknown policy 'prior_lawnmover'",
+    ),
 ]
 CASES += BEYOND
 
