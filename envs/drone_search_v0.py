@@ -21,7 +21,8 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 from pettingzoo import AECEnv, ParallelEnv
-from pettingzoo.utils import parallel_to_aec
+from pettingzoo.utils.conversions import parallel_to_aec_wrapper
+from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import N_ACTIONS, BatchedSearchWorld
@@ -280,9 +281,41 @@ def parallel_env(**kwargs: Any) -> DroneSearchParallelEnv:
     return DroneSearchParallelEnv(**kwargs)
 
 
+DEAD_TURN_HINT = (
+    "TorchRL's PettingZooWrapper sends an action on every turn of an AEC env; wrap the "
+    "parallel form instead, PettingZooWrapper(drone_search_v0.parallel_env(), use_mask=True, "
+    "done_on_any=False), or use the batched dronesearch.envs.torchrl_env.DroneSearchTorchRLEnv"
+)
+"""What the AEC form's error for an action on a done drone's turn suggests."""
+
+
+class DroneSearchAECEnv(parallel_to_aec_wrapper[str, np.ndarray, int]):
+    """The AEC form: PettingZoo's ``parallel_to_aec`` wrapper, with a clear dead-turn error.
+
+    A drone that is done (crashed, failed, or at the episode's end) gets one more turn, on
+    which PettingZoo's API takes only ``step(None)`` (``AECEnv._was_dead_step``); the
+    wrapper's own check is a bare ``assert``. This one raises a ``ValueError`` that names
+    the drone and the way out: TorchRL's ``PettingZooWrapper`` over the AEC form sends an
+    action on that turn (it cannot step a crashed drone), the parallel form works.
+    """
+
+    def step(self, action: int | None) -> None:
+        """One drone's turn; ``None`` on a done drone's turn, its action otherwise.
+
+        :raises ValueError: an action on the turn of a drone that is done.
+        """
+        agent = self.agent_selection
+        if action is not None and (self.terminations[agent] or self.truncations[agent]):
+            raise ValueError(
+                f"{agent} is done (crashed, failed or its episode ended): on its last turn "
+                f"PettingZoo's AEC API takes only step(None), got {action!r}. {DEAD_TURN_HINT}"
+            )
+        super().step(action)
+
+
 def env(**kwargs: Any) -> AECEnv[str, np.ndarray, int | None]:
-    """The AEC form (``pettingzoo.utils.parallel_to_aec`` of the parallel env)."""
-    return parallel_to_aec(parallel_env(**kwargs))
+    """The AEC form (``parallel_to_aec`` of the parallel env; see ``DroneSearchAECEnv``)."""
+    return OrderEnforcingWrapper(DroneSearchAECEnv(parallel_env(**kwargs)))
 
 
 raw_env = DroneSearchParallelEnv

@@ -190,6 +190,22 @@ def test_aec_wrapper_passes_api_test():
     assert aec.observe("drone_1").shape == (12,)
 
 
+def test_aec_dead_turn_takes_none_and_refuses_an_action_naming_the_parallel_form():
+    """Drone 0 flies west into the wall; on its dead turn an action is refused, None is not."""
+    aec = env(**SHORT)
+    aec.reset(seed=0)
+    for _ in range(40):
+        agent = aec.agent_selection
+        if aec.terminations[agent]:
+            break
+        aec.step(3 if agent == "drone_0" else 4)  # west; the others turn the camera
+    assert agent == "drone_0" and aec.terminations[agent]
+    with pytest.raises(ValueError, match=r"drone_0 is done .*step\(None\).*parallel_env\(\)"):
+        aec.step(1)
+    aec.step(None)  # PettingZoo's dead step retires it
+    assert "drone_0" not in aec.agents and aec.agents == ["drone_1", "drone_2"]
+
+
 def test_render_modes():
     e = parallel_env(render_mode="rgb_array", show_coverage=True)
     e.reset(seed=0)
