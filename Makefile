@@ -13,7 +13,7 @@ $(BIN)/dronesearch: setup.cfg pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
 	$(BIN)/pip install --quiet "$(TORCH)"
-	$(BIN)/pip install --quiet -e ".[dev,ray,video,interop,docs]"
+	$(BIN)/pip install --quiet -e ".[dev,ray,rllib,video,interop,docs]"
 	@touch $@
 
 setup: $(BIN)/dronesearch

@@ -54,9 +54,27 @@ class TeamPolicy(Protocol):
         ...
 
 
-def _child_rng(seed: int, key: int) -> np.random.Generator:
+def child_rng(seed: int, key: int) -> np.random.Generator:
     """A generator determined by the policy's own seed and a key given by the caller."""
     return np.random.Generator(np.random.PCG64(np.random.SeedSequence([seed, key])))
+
+
+def actions_from_logits(
+    logits: np.ndarray, rng: np.random.Generator, deterministic: bool
+) -> np.ndarray:
+    """Actions (M,) int64 of a categorical policy from its logits (M, A).
+
+    Greedy: the most probable action. Sampled: inverse-CDF sampling with ``rng`` (one uniform
+    per row), so a team's stochastic actions depend on its own generator, never on torch's.
+    """
+    z = np.asarray(logits, dtype=np.float64)
+    if deterministic:
+        return np.argmax(z, axis=1).astype(np.int64)
+    probs = np.exp(z - z.max(axis=1, keepdims=True))
+    probs /= probs.sum(axis=1, keepdims=True)
+    u = rng.random(size=(probs.shape[0], 1))
+    cdf = np.cumsum(probs, axis=1)
+    return np.minimum((u > cdf).sum(axis=1), probs.shape[1] - 1).astype(np.int64)
 
 
 class LearnedTeam:
@@ -79,7 +97,7 @@ class LearnedTeam:
         ]
         self.n_drones = len(self.policies)
         self.seed = seed
-        self.rng = _child_rng(seed, 0)
+        self.rng = child_rng(seed, 0)
         groups: dict[int, list[int]] = {}
         for p in self.policies:
             p.set_training_mode(False)  # evaluation mode (no dropout / batch-norm updates)
@@ -100,7 +118,7 @@ class LearnedTeam:
 
     def reseed(self, key: int) -> None:
         """Restart the sampling generator from (seed, key)."""
-        self.rng = _child_rng(self.seed, key)
+        self.rng = child_rng(self.seed, key)
 
     def act(
         self, obs: np.ndarray, episode_start: np.ndarray, deterministic: bool = True
@@ -135,15 +153,7 @@ class LearnedTeam:
             if isinstance(features, tuple):  # separate actor/critic extractors
                 features = features[0]
             logits = policy.action_net(policy.mlp_extractor.forward_actor(features))
-        z = logits.cpu().numpy().astype(np.float64)
-        if deterministic:
-            return np.argmax(z, axis=1).astype(np.int64)
-        probs = np.exp(z - z.max(axis=1, keepdims=True))
-        probs /= probs.sum(axis=1, keepdims=True)
-        # Inverse-CDF sampling with our own generator (one uniform per drone per world).
-        u = self.rng.random(size=(probs.shape[0], 1))
-        cdf = np.cumsum(probs, axis=1)
-        return np.minimum((u > cdf).sum(axis=1), probs.shape[1] - 1).astype(np.int64)
+        return actions_from_logits(logits.cpu().numpy(), self.rng, deterministic)
 
     @classmethod
     def load(

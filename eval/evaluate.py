@@ -10,15 +10,17 @@ formats the summary for the terminal.
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from dronesearch.agents.rollout import play_episodes
+from dronesearch.agents.team import TeamPolicy
 from dronesearch.eval.outputs import write_outputs
 from dronesearch.eval.paper import paper_figures
-from dronesearch.eval.policies import build_teams, check_policies, single_torch_thread
+from dronesearch.eval.policies import POLICIES, build_teams, check_policies, single_torch_thread
 from dronesearch.eval.stats import compare, summarize
 from dronesearch.experiment import records, rundir
 from dronesearch.experiment.config import ExperimentConfig, apply_override, validate_config
@@ -47,13 +49,22 @@ def evaluate_config(
     n_worlds: int | None = None,
     progress: bool = False,
     world_overrides: list[str] | None = None,
+    teams: Mapping[str, TeamPolicy] | None = None,
 ) -> dict[str, Any]:
     """Play every policy on the same episodes and summarise; write files if ``out_dir``.
+
+    ``teams``: teams trained elsewhere (another library's, e.g. ``agents.rllib_team``), by
+    name, played after the named policies and compared with every baseline as ``learned``
+    is.
 
     :returns: the summary written to ``eval.json``, with ``per_episode`` (policy -> arrays)
         added (not written to JSON).
     """
     names = check_policies(policies, run_dir is not None, cfg.eval.policies)
+    outside = dict(teams or {})
+    clash = sorted(set(outside) & set(POLICIES))
+    if clash:
+        raise ValueError(f"team names {clash} are policy names; name the teams otherwise")
     episodes = cfg.eval.episodes if episodes is None else episodes
     if episodes < 1:
         raise UserError(f"--episodes must be at least 1, got {episodes}")
@@ -62,13 +73,13 @@ def evaluate_config(
     # Not clipped to ``episodes``: with one batch size, episode k is the same episode in any
     # evaluation (and in ``dronesearch render --episode k``) whatever the number of episodes.
     n_worlds = cfg.eval.n_worlds if n_worlds is None else n_worlds
-    teams = build_teams(names, cfg, run_dir)
+    played = {**build_teams(names, cfg, run_dir), **outside}
     if out_dir is not None:
         records.check_writable(out_dir)  # before the episodes, not after
     per_episode: dict[str, dict[str, np.ndarray]] = {}
     timing: dict[str, float] = {}
-    with single_torch_thread("learned" in teams):
-        for name, team in teams.items():
+    with single_torch_thread("learned" in played or bool(outside)):
+        for name, team in played.items():
             start = time.perf_counter()
             if progress:
                 print(f"  playing {episodes} episodes of {name} ...", flush=True)
@@ -76,7 +87,8 @@ def evaluate_config(
                 cfg.world, team, episodes, n_worlds, seed, deterministic=deterministic
             )
             timing[name] = time.perf_counter() - start
-    summary = summarize_all(cfg, per_episode, seed, deterministic, n_worlds, timing)
+    learners = ["learned", *outside]
+    summary = summarize_all(cfg, per_episode, seed, deterministic, n_worlds, timing, learners)
     if run_dir is not None:
         summary["run_dir"] = str(run_dir)
     if world_overrides:
@@ -95,14 +107,19 @@ def summarize_all(
     deterministic: bool,
     n_worlds: int,
     timing: dict[str, float],
+    learners: Sequence[str] = ("learned",),
 ) -> dict[str, Any]:
-    """Per-policy summaries, paired comparisons and the paper's figures."""
+    """Per-policy summaries, paired comparisons and the paper's figures.
+
+    ``learners``: the names of trained teams; each is compared with every other policy.
+    """
     names = list(per_episode)
     comparisons = []
-    # Learned against every baseline; without a learned team, every pair of baselines.
+    # Each trained team against every baseline; without one, every pair of baselines.
+    trained = [n for n in names if n in learners]
     pairs = (
-        [("learned", b) for b in names if b != "learned"]
-        if "learned" in names
+        [(a, b) for a in trained for b in names if b not in trained]
+        if trained
         else [(a, b) for i, a in enumerate(names) for b in names[i + 1 :]]
     )
     for a, b in pairs:
