@@ -1,5 +1,6 @@
-"""The envs with the real clients: SuperSuit + SB3, TorchRL, Gymnasium's vector modes, SB3's
-``SubprocVecEnv``, PettingZoo's ``max_cycles_test``, and RLlib when it is installed.
+"""The envs with the real clients: SuperSuit + SB3, TorchRL, Gymnasium's vector modes and its
+``RecordVideo`` (MoviePy), SB3's ``SubprocVecEnv``, PettingZoo's ``max_cycles_test``, and RLlib
+when it is installed.
 
 Marked ``interop``: ``pytest -m interop`` runs them (ECOSYSTEM.md has the recipes); a client
 that is not installed skips its tests. RLlib's are also ``slow`` (Ray starts in seconds).
@@ -118,6 +119,25 @@ def test_make_vec_modes_agree_with_the_vector_entry_point(mode):
         assert episodes >= 5
     finally:
         wrapped.close()
+
+
+def test_gymnasium_record_video_writes_an_mp4_of_the_episode(tmp_path):
+    """The ``video`` extra covers Gymnasium's ``RecordVideo`` (it needs MoviePy)."""
+    pytest.importorskip("moviepy")
+    from gymnasium.wrappers import RecordVideo
+
+    env = gymnasium.make(
+        "dronesearch.envs:DroneSearch-v0", render_mode="rgb_array", scale_px_per_m=4.0, **SMALL
+    )
+    env = RecordVideo(env, str(tmp_path / "videos"), name_prefix="search", fps=10)
+    env.reset(seed=0)
+    steps, ended = 0, False
+    while not ended and steps < 8:
+        _, _, terminated, truncated, _ = env.step(4)  # turn the camera: no crash
+        steps, ended = steps + 1, terminated or truncated
+    env.close()  # writes the episode's video
+    videos = list((tmp_path / "videos").glob("search-episode-0.mp4"))
+    assert len(videos) == 1 and videos[0].stat().st_size > 1000
 
 
 def test_make_vec_vector_entry_point_many_worlds():
