@@ -8,8 +8,12 @@ whose library is installed, steps per second on uniformly random actions (no lea
   multi-agent paths (every drone is an agent) and world-steps for the single-drone paths
   (the teammates are scripted).
 
-The paths: the PettingZoo ``ParallelEnv`` (plain and ``black_death``), SuperSuit's SB3
-vectorization, TorchRL's ``PettingZooWrapper``, RLlib's env runner over
+The paths: the batched core itself (``BatchedSearchWorld.step``, the reference the batched
+rows are compared with: ``vs_core`` is a row's world-steps/s over the core's at the same
+number of worlds, timed in the same run), the PettingZoo ``ParallelEnv`` (plain and
+``black_death``), SuperSuit's SB3 vectorization, TorchRL's native batched env
+(``envs.torchrl_env``, ``step_and_maybe_reset``) and its ``PettingZooWrapper``, RLlib's env
+runner over
 ``ParallelPettingZooEnv``, ``gymnasium.make_vec`` in its three modes, SB3's
 ``DummyVecEnv``/``SubprocVecEnv`` of the single-drone env, and the lockstep SB3 views
 (``envs.team_vec_env``). Each figure is the best of ``--repeat`` timings of at least
@@ -78,6 +82,40 @@ def supersuit(n_envs: int) -> Setup:
         venv.reset()
         draws = _random(venv.num_envs)
         return (lambda i: venv.step(draws[i % 256])), venv.close
+
+    return setup
+
+
+def core(n_worlds: int) -> Setup:
+    """The batched core's own step (autoreset on), B worlds, pre-drawn joint actions."""
+
+    def setup() -> tuple[Callable[[int], object], Callable[[], None]]:
+        world = BatchedSearchWorld(WorldConfig(), n_worlds, seed=0)
+        draws = _random(n_worlds * N_DRONES).reshape(256, n_worlds, N_DRONES)
+        return (lambda i: world.step(draws[i % 256])), lambda: None
+
+    return setup
+
+
+def torchrl_native(n_worlds: int) -> Setup:
+    """``envs.torchrl_env`` over B worlds: ``step_and_maybe_reset`` (a rollout's step)."""
+
+    def setup() -> tuple[Callable[[int], object], Callable[[], None]]:
+        import torch
+
+        from dronesearch.envs.torchrl_env import GROUP, DroneSearchTorchRLEnv
+
+        env = DroneSearchTorchRLEnv(n_worlds, seed=0)
+        draws = _random(n_worlds * N_DRONES).reshape(256, n_worlds, N_DRONES)
+        actions = torch.from_numpy(draws)
+        box = {"td": env.reset()}
+
+        def step(i: int) -> None:
+            td = box["td"]
+            td.set((GROUP, "action"), actions[i % 256])
+            box["td"] = env.step_and_maybe_reset(td)[1]
+
+        return step, env.close
 
     return setup
 
@@ -172,9 +210,13 @@ def lockstep(n_worlds: int) -> Setup:
 def paths() -> list[tuple[str, str, str | None, int, int, Any]]:
     """(path, detail, module needed, worlds per call, learner transitions per world-step, setup)."""
     return [
+        ("core", "BatchedSearchWorld.step, 16 worlds", None, 16, N_DRONES, core(16)),
+        ("core", "BatchedSearchWorld.step, 1024 worlds", None, 1024, N_DRONES, core(1024)),
         ("pettingzoo", "parallel_env()", None, 1, N_DRONES, pettingzoo(False)),
         ("pettingzoo", "parallel_env(black_death=True)", None, 1, N_DRONES, pettingzoo(True)),
         ("supersuit", "8 envs, num_cpus=0, SB3", "supersuit", 8, N_DRONES, supersuit(8)),
+        ("torchrl", "native env, 16 worlds", "torchrl", 16, N_DRONES, torchrl_native(16)),
+        ("torchrl", "native env, 1024 worlds", "torchrl", 1024, N_DRONES, torchrl_native(1024)),
         ("torchrl", "PettingZooWrapper, 1 env", "torchrl", 1, N_DRONES, torchrl),
         ("rllib", "env runner, 100 steps/call", "ray.rllib", 100, N_DRONES, rllib),
         ("gymnasium", "make_vec sync, 16", None, 16, 1, make_vec("sync", 16)),
@@ -195,10 +237,16 @@ def _quiet() -> Iterator[None]:
 
 
 def run(opts: BenchOptions, only: str | None = None) -> list[dict[str, Any]]:
-    """Every installed path (or those whose name contains ``only``): one row each."""
+    """One row for every installed path, or for those whose name contains a word of ``only``.
+
+    ``only`` is comma-separated (``"core,torchrl"``). A row at a number of worlds the core
+    was timed at (earlier in the same run) gets ``vs_core``, its rate over the core's.
+    """
     rows: list[dict[str, Any]] = []
+    core_rates: dict[int, float] = {}
+    wanted = [w for w in (only or "").split(",") if w]
     for name, detail, module, worlds, per_step, setup in paths():
-        if only and only not in name:
+        if wanted and not any(w in name for w in wanted):
             continue
         if module is not None and importlib.util.find_spec(module.split(".")[0]) is None:
             rows.append({"path": name, "detail": detail, "world_steps_per_s": "not installed"})
@@ -209,14 +257,17 @@ def run(opts: BenchOptions, only: str | None = None) -> list[dict[str, Any]]:
                 rate, _ = best_rate(step, worlds, opts)
             finally:
                 close()
-        rows.append(
-            {
-                "path": name,
-                "detail": detail,
-                "world_steps_per_s": round(rate),
-                "learner_steps_per_s": round(rate * per_step),
-            }
-        )
+        row = {
+            "path": name,
+            "detail": detail,
+            "world_steps_per_s": round(rate),
+            "learner_steps_per_s": round(rate * per_step),
+        }
+        if name == "core":
+            core_rates[worlds] = rate
+        elif worlds in core_rates:
+            row["vs_core"] = round(rate / core_rates[worlds], 2)
+        rows.append(row)
     return rows
 
 
@@ -225,7 +276,9 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seconds", type=float, default=1.0)
     parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--only", help="run the paths whose name contains this")
+    parser.add_argument(
+        "--only", help="run the paths whose name contains one of these comma-separated words"
+    )
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
     rows = run(BenchOptions(seconds=args.seconds, repeat=args.repeat), args.only)
