@@ -56,6 +56,7 @@ def row(name: str, summary: dict[str, Any], ref: float) -> str:
 
 
 def main() -> None:
+    """Train, evaluate, print the rows (and write the JSON)."""
     parser = argparse.ArgumentParser(description=(__doc__ or "").split("\n\n")[0])
     parser.add_argument("config", help="experiment config file or built-in name (its world)")
     parser.add_argument("--sharing", choices=SHARING, default="per_drone")
