@@ -12,7 +12,8 @@ if the worker itself died (the trial function records its own errors and does no
 * ``RayBackend``: each trial is a Ray task with ``num_cpus=cpus_per_trial``; connects to a
   running cluster at ``address`` or starts a local Ray instance. Ray is an optional extra.
   On a multi-node cluster the sweep folder must be on a filesystem all nodes share, and
-  every node needs dronesearch installed.
+  every node needs dronesearch installed. A trial whose node died runs again from its
+  checkpoint; a lost head ends the run in one line (``sweeps/cluster.py``).
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ from multiprocessing.connection import wait as mp_wait
 from typing import Any, Protocol, TypeVar
 
 from dronesearch.experiment.errors import UserError
+from dronesearch.sweeps import cluster
 
 T = TypeVar("T")
 BACKENDS = ("local", "ray", "serial")
@@ -225,7 +227,11 @@ class RayBackend:
     name = "ray"
 
     def __init__(
-        self, address: str | None = None, cpus_per_trial: float = 1.0, workers: int | None = None
+        self,
+        address: str | None = None,
+        cpus_per_trial: float = 1.0,
+        workers: int | None = None,
+        log: Callable[[str], None] = print,
     ) -> None:
         try:
             import ray  # noqa: F401 - optional dependency
@@ -239,44 +245,75 @@ class RayBackend:
         self.cpus_per_trial = cpus_per_trial
         self.workers = workers
         self.threads = max(1, int(cpus_per_trial))
+        self.log = log
 
     def run(
         self, fn: Callable[[T], dict[str, Any]], tasks: Sequence[T]
     ) -> Iterator[tuple[T, dict[str, Any] | BaseException]]:
-        """Submit every task to Ray and yield them as they finish."""
+        """Submit every task to Ray and yield them as they finish.
+
+        A task whose node or worker died is submitted again (``cluster.NODE_RETRIES``),
+        once the head answers; a head silent for ``cluster.HEAD_LOST_S`` raises
+        ``cluster.ClusterLostError`` (``sweeps/cluster.py``).
+        """
         import ray
 
         if not tasks:
             return
-        threads = self.threads
         started = not ray.is_initialized()
         if started:
             # A local instance gets --workers CPUs (default: all cores); a cluster has its own.
             num_cpus = None if self.address else (self.workers or default_workers())
             try:
-                self._init(ray, num_cpus, threads)
+                self._init(ray, num_cpus)
             except (ConnectionError, ValueError) as exc:  # no cluster there, an address Ray refuses
                 where = self.address or "a local instance"
                 raise UserError(f"cannot connect to Ray at {where}: {exc}") from None
-        refs: dict[Any, T] = {}
+        watch = cluster.HeadWatch(cluster.head_address(ray, self.address))
+        remote: Any = ray.remote(num_cpus=self.cpus_per_trial, max_retries=0)(_ray_call)
+        refs: dict[Any, int] = {}
+        retries = [0] * len(tasks)
+        held: list[int] = []  # lost their node: submitted again once the head answers
+        lost = False
         try:
-            remote: Any = ray.remote(num_cpus=self.cpus_per_trial, max_retries=0)(_ray_call)
-            refs = {remote.remote(fn, task, threads): task for task in tasks}
-            while refs:
-                done, _ = ray.wait(list(refs), num_returns=1)
-                task = refs.pop(done[0])
+            refs = {remote.remote(fn, task, self.threads): i for i, task in enumerate(tasks)}
+            while refs or held:
+                watch.check(len(refs) + len(held))
+                if held and watch.answers():
+                    refs.update({remote.remote(fn, tasks[i], self.threads): i for i in held})
+                    held.clear()
+                if not refs:  # every trial left waits for the head
+                    time.sleep(0.5)
+                    continue
+                # A timeout, so that the head is probed while trials run.
+                done, _ = ray.wait(list(refs), num_returns=1, timeout=0.5)
+                if not done:
+                    continue
+                i = refs.pop(done[0])
                 try:
                     outcome: dict[str, Any] | BaseException = ray.get(done[0])
-                except Exception as exc:  # the worker died or could not unpickle the task
+                except (ray.exceptions.NodeDiedError, ray.exceptions.WorkerCrashedError) as exc:
+                    if retries[i] < cluster.NODE_RETRIES:
+                        retries[i] += 1
+                        held.append(i)
+                        watch.answers(force=True)  # a dead head: hold it until the verdict
+                        self.log(cluster.retry_line(tasks[i], exc, retries[i]))
+                        continue
                     outcome = exc
-                yield task, outcome
+                except Exception as exc:  # the worker could not unpickle the task, ...
+                    outcome = exc
+                yield tasks[i], outcome
+        except cluster.ClusterLostError:
+            lost = True
+            raise
         finally:
-            for ref in refs:  # left over only on Ctrl-C or a closed generator
-                ray.cancel(ref, force=True)
+            if not lost:  # cancelling asks the head; a lost one cannot answer
+                for ref in refs:  # left over only on Ctrl-C or a closed generator
+                    ray.cancel(ref, force=True)
             if started:
                 ray.shutdown()
 
-    def _init(self, ray: Any, num_cpus: int | None, threads: int) -> None:
+    def _init(self, ray: Any, num_cpus: int | None) -> None:
         ray.init(
             address=self.address,
             num_cpus=num_cpus,
@@ -284,7 +321,7 @@ class RayBackend:
             log_to_driver=False,
             logging_level=logging.WARNING,
             configure_logging=True,
-            runtime_env={"env_vars": thread_env(threads)},
+            runtime_env={"env_vars": thread_env(self.threads)},
         )
 
 
