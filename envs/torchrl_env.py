@@ -38,8 +38,9 @@ Seeding: ``DroneSearchTorchRLEnv(seed=s)`` or ``env.set_seed(s)`` reseeds the wo
 random streams and starts every world's episode, so the next ``reset()`` returns those
 episodes' first observations: ``set_seed(s); reset()`` is ``parallel_env().reset(seed=s)``
 for one world. All B worlds share the streams, as in the core. No rendering (render one
-world with the PettingZoo env) and no infos (the episode statistics are the core's:
-``env.world.episode_stats``).
+world with the PettingZoo env) and no infos: the PettingZoo env's end-of-episode ``team``
+statistics are ``env.world.episode_stats(idx)`` for the worlds ``idx`` after the step that
+ended them and before their reset (``env.step``, not ``step_and_maybe_reset``).
 
 TorchRL is an optional dependency (``pip install -e ".[interop]"``); ``dronesearch.envs``
 does not import this module.
@@ -59,7 +60,7 @@ try:
     from tensordict import TensorDict, TensorDictBase
     from torchrl.data import Bounded, Categorical, Composite, Unbounded
     from torchrl.envs import EnvBase
-except ImportError as exc:  # pragma: no cover - exercised by a test that hides torchrl
+except ImportError as exc:  # tests/test_torchrl_env.py hides torchrl to check this message
     raise ImportError(
         'dronesearch.envs.torchrl_env needs TorchRL and tensordict: pip install -e ".[interop]"'
     ) from exc
