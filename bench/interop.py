@@ -6,15 +6,17 @@ whose library is installed, steps per second on uniformly random actions (no lea
 * ``world_steps_per_s``: steps of one world (the whole team moves once);
 * ``learner_steps_per_s``: transitions a learner receives, i.e. world-steps x 3 for the
   multi-agent paths (every drone is an agent) and world-steps for the single-drone paths
-  (the teammates are scripted).
+  (the teammates are scripted);
+* ``cpu_vs_core`` (the rows at a number of worlds the core is timed at): the row's
+  world-steps per second of this process's CPU time over the core's, timed in the same
+  run. CPU time is what a busy machine disturbs least (a wall-clock ratio of two rows
+  timed a minute apart also measures how the machine's load changed in between).
 
-The paths: the batched core itself (``BatchedSearchWorld.step``, the reference the batched
-rows are compared with: ``vs_core`` is a row's world-steps/s over the core's at the same
-number of worlds, timed in the same run), the PettingZoo ``ParallelEnv`` (plain and
-``black_death``), SuperSuit's SB3 vectorization, TorchRL's native batched env
-(``envs.torchrl_env``, ``step_and_maybe_reset``) and its ``PettingZooWrapper``, RLlib's env
-runner over
-``ParallelPettingZooEnv``, ``gymnasium.make_vec`` in its three modes, SB3's
+The paths: the batched core itself (``BatchedSearchWorld.step``, what the batched rows are
+compared with), the PettingZoo ``ParallelEnv`` (plain and ``black_death``), SuperSuit's SB3
+vectorization, TorchRL's native batched env (``envs.torchrl_env``, stepped by
+``step_and_maybe_reset`` as a rollout does) and its ``PettingZooWrapper``, RLlib's env
+runner over ``ParallelPettingZooEnv``, ``gymnasium.make_vec`` in its three modes, SB3's
 ``DummyVecEnv``/``SubprocVecEnv`` of the single-drone env, and the lockstep SB3 views
 (``envs.team_vec_env``). Each figure is the best of ``--repeat`` timings of at least
 ``--seconds`` (``bench.harness.best_rate``); other processes on the machine lower it.
@@ -240,7 +242,8 @@ def run(opts: BenchOptions, only: str | None = None) -> list[dict[str, Any]]:
     """One row for every installed path, or for those whose name contains a word of ``only``.
 
     ``only`` is comma-separated (``"core,torchrl"``). A row at a number of worlds the core
-    was timed at (earlier in the same run) gets ``vs_core``, its rate over the core's.
+    was timed at (earlier in the same run) gets ``cpu_vs_core``, its CPU-time rate over the
+    core's.
     """
     rows: list[dict[str, Any]] = []
     core_rates: dict[int, float] = {}
@@ -254,7 +257,7 @@ def run(opts: BenchOptions, only: str | None = None) -> list[dict[str, Any]]:
         with _quiet():
             step, close = setup()
             try:
-                rate, _ = best_rate(step, worlds, opts)
+                rate, cpu_rate = best_rate(step, worlds, opts)
             finally:
                 close()
         row = {
@@ -264,9 +267,9 @@ def run(opts: BenchOptions, only: str | None = None) -> list[dict[str, Any]]:
             "learner_steps_per_s": round(rate * per_step),
         }
         if name == "core":
-            core_rates[worlds] = rate
+            core_rates[worlds] = cpu_rate
         elif worlds in core_rates:
-            row["vs_core"] = round(rate / core_rates[worlds], 2)
+            row["cpu_vs_core"] = round(cpu_rate / core_rates[worlds], 2)
         rows.append(row)
     return rows
 
