@@ -314,6 +314,10 @@ class RayBackend:
                 ray.shutdown()
 
     def _init(self, ray: Any, num_cpus: int | None) -> None:
+        # A local instance's only node is this machine: on a loaded machine Ray's default
+        # health check (5 missed 3-second beats) can declare it dead and fail every trial,
+        # and there is no other node to go on with. A cluster keeps its own settings.
+        local = {"_system_config": LOCAL_HEALTH_CHECK} if self.address is None else {}
         ray.init(
             address=self.address,
             num_cpus=num_cpus,
@@ -322,9 +326,12 @@ class RayBackend:
             logging_level=logging.WARNING,
             configure_logging=True,
             runtime_env={"env_vars": thread_env(self.threads)},
+            **local,
         )
 
 
+LOCAL_HEALTH_CHECK = {"health_check_failure_threshold": 60, "health_check_timeout_ms": 30_000}
+"""Ray's node health check for a local instance: about 3 minutes of missed beats, not 15 s."""
 RAY_ADDRESS_FORMS = "auto, HOST:PORT or ray://HOST:PORT (e.g. 127.0.0.1:6379, ray://head:10001)"
 _RAY_ADDRESS = re.compile(r"(ray://)?(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.-]+):(\d{1,5})")
 

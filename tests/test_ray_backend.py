@@ -163,3 +163,19 @@ def test_the_cli_reports_a_lost_cluster_in_one_line_with_status_1(
         "rerun the same command (--address of its head) to resume them"
     ]
     assert reports == [{}]  # the summary is written (of no finished trial) before the exit
+
+
+@pytest.mark.parametrize("address", [None, "127.0.0.2:6379"])
+def test_a_local_instance_gets_a_patient_health_check(address: str | None) -> None:
+    seen: dict[str, Any] = {}
+    fake = types.SimpleNamespace(init=lambda **kw: seen.update(kw))
+    backend = RayBackend(workers=1)
+    backend.address = address  # as if checked reachable: nothing listens here
+    backend._init(fake, None)
+    assert seen["address"] == address
+    if address is None:  # the machine is the only node: a loaded machine is not a dead one
+        config = seen["_system_config"]
+        beats = config["health_check_failure_threshold"]
+        assert beats * 3 >= 60 and config["health_check_timeout_ms"] >= 10_000
+    else:  # a cluster's settings are its own (Ray refuses _system_config when connecting)
+        assert "_system_config" not in seen
