@@ -21,6 +21,7 @@ from stable_baselines3.common.utils import obs_as_tensor
 
 from dronesearch.agents.masked import NonFiniteError
 from dronesearch.envs.core import EPISODE_KEYS, StepResult
+from dronesearch.envs.draws import ALL_DRAW_KEYS
 
 
 class ReturnNormalizer:
@@ -121,11 +122,15 @@ def check_step(res: StepResult) -> None:
 
 
 def episode_dicts(res: StepResult, tick: int, n_worlds: int) -> list[dict[str, Any]]:
-    """Plain-data team statistics (paper units) of the episodes that ended in ``res``."""
+    """Plain-data team statistics (paper units) of the episodes that ended in ``res``.
+
+    With ``world.episode_draws``, the values drawn for each episode too.
+    """
     ep = res.episodes
+    keys = [*EPISODE_KEYS, *(k for k in ALL_DRAW_KEYS if k in ep)]
     out = []
     for j in range(len(ep["world"])):
-        d: dict[str, Any] = {k: ep[k][j].item() for k in EPISODE_KEYS}
+        d: dict[str, Any] = {k: ep[k][j].item() for k in keys}
         d["world"] = int(ep["world"][j])
         d["tick"] = tick
         d["world_steps"] = tick * n_worlds

@@ -1,6 +1,6 @@
 """The order of a lawnmower's passes under a target prior (the ``prior_lawnmower`` baseline).
 
-A drone of the lawnmower (``agents.baselines.LawnmowerPolicy``) sweeps its band in passes,
+A drone of the lawnmower (``agents.lawnmower.LawnmowerPolicy``) sweeps its band in passes,
 each responsible for one strip of the band the whole length of the area. ``order_passes``
 puts the heaviest strips (by the prior's mass, ``world.targets_prior``) first, but only if
 that finds a target of the band sooner on average than the lawnmower's own order (nearest
@@ -97,11 +97,14 @@ def order_passes(geo: Geometry, passes: list[Pass]) -> list[int]:
     return heavy if better else own
 
 
-def band_geometry(world: WorldConfig, drone: int, ends: tuple[float, float]) -> Geometry:
+def band_geometry(
+    world: WorldConfig, drone: int, ends: tuple[float, float], masses: np.ndarray | None = None
+) -> Geometry:
     """The lawnmower's frame for ``order_passes``: u along the long side of the area.
 
     The drone's start is the world's (``start``: corner or edge); a ``random`` start is
-    taken at the middle of the area, where it is on average.
+    taken at the middle of the area, where it is on average. ``masses``: the (rows, cols)
+    prior of one world (drawn per episode, ``world.episode_draws``); by default the config's.
     """
     w, h, n = world.area_width_m, world.area_height_m, world.n_drones
     margin, transposed = world.start_margin_m, h > w
@@ -111,7 +114,7 @@ def band_geometry(world: WorldConfig, drone: int, ends: tuple[float, float]) -> 
     elif world.start == "edge":
         x = float(np.linspace(margin, w - margin, n + 2)[1:-1][drone]) if n > 1 else w / 2
         y = margin
-    masses = world.prior_masses()  # rows along y
+    masses = world.prior_masses() if masses is None else masses  # rows along y
     return Geometry(
         masses_vu=masses.T if transposed else masses,
         u_len=h if transposed else w,

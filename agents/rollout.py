@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from dronesearch.agents.team import TeamPolicy
+from dronesearch.agents.team import TeamPolicy, bind_world
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import EPISODE_KEYS, BatchedSearchWorld
 
@@ -33,6 +33,8 @@ def start_chunk(
 ) -> tuple[BatchedSearchWorld, np.ndarray]:
     """The worlds of one chunk, reset with the chunk's seed, and the team reseeded with it.
 
+    The team is also given the chunk's world (``TeamPolicy``'s ``bind_world``), if it reads it.
+
     :returns: the batched world (``autoreset=False``, coverage tracked) and its first
         observations.
     """
@@ -42,7 +44,9 @@ def start_chunk(
     reseed = getattr(team, "reseed", None)
     if callable(reseed):
         reseed(seed)
-    return sim, sim.reset(seed=seed)
+    obs = sim.reset(seed=seed)
+    bind_world(team, sim)
+    return sim, obs
 
 
 def start_episode(

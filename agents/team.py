@@ -42,7 +42,9 @@ class TeamPolicy(Protocol):
     """Acts for every drone of a batch of worlds.
 
     Optionally a team has ``reseed(key: int)``; ``play_episodes`` calls it at the start of each
-    chunk of episodes so that stochastic actions are reproducible and paired.
+    chunk of episodes so that stochastic actions are reproducible and paired. It may also have
+    ``bind_world(world)``, called with each chunk's batched world, for drones that read the
+    world's current target prior (``prior_lawnmower`` under ``world.episode_draws``).
     """
 
     n_drones: int
@@ -192,6 +194,13 @@ class LearnedTeam:
         return cls([loader.load(p, device="cpu").policy for p in paths], seed=seed)
 
 
+def bind_world(policy: object, world: object) -> None:
+    """``policy.bind_world(world)`` if the policy has it (one that reads the world's prior)."""
+    bind: Any = getattr(policy, "bind_world", None)
+    if callable(bind):
+        bind(world)
+
+
 class ScriptedTeam:
     """A team of per-drone callables (the baselines), each given its own drone's observation.
 
@@ -211,6 +220,11 @@ class ScriptedTeam:
             reseed: Any = getattr(p, "reseed", None)
             if callable(reseed):
                 reseed(key)
+
+    def bind_world(self, world: object) -> None:
+        """Pass the batched world on to every drone policy that reads it (``bind_world``)."""
+        for p in self.policies:
+            bind_world(p, world)
 
     def act(
         self, obs: np.ndarray, episode_start: np.ndarray, deterministic: bool = True
@@ -238,6 +252,11 @@ class MixedTeam:
     def reseed(self, key: int) -> None:
         """Reseed the learned policies' sampler."""
         self.learned.reseed(key)
+
+    def bind_world(self, world: object) -> None:
+        """Pass the batched world on to the fixed teammates that read it (``bind_world``)."""
+        for p in self.fixed.values():
+            bind_world(p, world)
 
     def act(
         self, obs: np.ndarray, episode_start: np.ndarray, deterministic: bool = True

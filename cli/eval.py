@@ -37,8 +37,8 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     add_set_argument(
         p,
         "; with a run, only the dynamics beyond the paper (world.targets_motion, world.wind, "
-        "world.failures) and the target prior (world.targets_prior): a team trained in one "
-        "world, evaluated in another; and --out",
+        "world.failures), the target prior (world.targets_prior) and their per-episode draws "
+        "(world.episode_draws): a team trained in one world, evaluated in another; and --out",
     )
     p.add_argument(
         "--policies",

@@ -13,6 +13,12 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import Field, StrictInt, field_validator, model_validator
 
+from dronesearch.envs.draws import (
+    MAX_TARGET_SPEED_MPS,
+    MAX_WIND_MPS,
+    EpisodeDrawsConfig,
+    refuse_fixed_and_drawn,
+)
 from dronesearch.envs.prior import TargetsPriorConfig, cell_masses
 from dronesearch.envs.strict import StrictModel
 
@@ -26,8 +32,6 @@ CoverageProbe = Literal["centre", "wall"]
 FrontierTarget = Literal["centre", "probe"]
 StartPattern = Literal["corner", "random", "edge"]
 TargetMotionModel = Literal["static", "random_walk", "bounce"]
-MAX_TARGET_SPEED_MPS = 100.0
-MAX_WIND_MPS = 100.0
 
 
 class NoiseConfig(StrictModel):
@@ -277,6 +281,16 @@ class WorldConfig(StrictModel):
     from it over the coverage cells; the ``prior`` feature and ``prior_lawnmower`` read it."""
     wind: WindConfig = Field(default_factory=WindConfig)
     failures: FailureConfig = Field(default_factory=FailureConfig)
+    episode_draws: EpisodeDrawsConfig | None = None
+    """Beyond the paper (``None``, nothing drawn, by default): options drawn afresh for every
+    world at every reset instead of fixed (``envs.draws``): ``failures``, ``wind``,
+    ``targets_motion``, ``targets_prior``, each a range or a choice and an ``off_share``. An
+    option drawn here must not also be set above."""
+
+    @model_validator(mode="after")
+    def _drawn_or_fixed(self) -> WorldConfig:
+        refuse_fixed_and_drawn(self)
+        return self
 
     @model_validator(mode="after")
     def _failures_fit_the_team(self) -> WorldConfig:
@@ -361,8 +375,10 @@ class WorldConfig(StrictModel):
 
     @property
     def dynamic(self) -> bool:
-        """Any of the beyond-the-paper options (moving targets, wind, failures) is on."""
-        return self.targets_motion.enabled or self.wind.enabled or self.failures.enabled
+        """Any of the beyond-the-paper options (moving targets, wind, failures) is on or drawn."""
+        d = self.episode_draws
+        drawn = d is not None and any(s is not None for s in d.sections()[:3])
+        return drawn or self.targets_motion.enabled or self.wind.enabled or self.failures.enabled
 
     @property
     def grid_shape(self) -> tuple[int, int]:

@@ -25,6 +25,8 @@ open):
   spots or a file of cell masses) instead of uniformly over the area.
 * Beyond the paper, off by default: moving targets, wind and drone failures
   (``envs.dynamics``; the core builds them only for an option that is on).
+* Beyond the paper, off by default: ``episode_draws`` draws those options and the prior
+  afresh for every world at every reset (``envs.draws``; ``draws`` holds each world's).
 
 Speed notes: the kinematic state is float32 (SIMD trigonometry is ~10x faster than float64,
 and float32 resolves 4 micrometres at 60 m); rewards and returns stay float64. The cos and
@@ -42,9 +44,10 @@ import numpy as np
 from dronesearch.envs.actions import ACTION_NAMES, N_ACTIONS, check_actions
 from dronesearch.envs.camera import CoverageStencil, Sector
 from dronesearch.envs.config import WorldConfig
+from dronesearch.envs.draws import EpisodeDraws
 from dronesearch.envs.dynamics import WorldDynamics
 from dronesearch.envs.observation import ObservationBuilder, needs_coverage, observation_bounds
-from dronesearch.envs.prior import TargetSampler
+from dronesearch.envs.prior import TargetSampler, sample_cells
 from dronesearch.envs.results import EPISODE_KEYS, StepResult, episode_stats
 from dronesearch.envs.state import StateBuilder, state_bounds
 
@@ -148,6 +151,12 @@ class BatchedSearchWorld:
             if cfg.targets_prior is None
             else TargetSampler(cfg.prior_masses(), cfg.area_width_m, cfg.area_height_m)
         )
+        spec = cfg.episode_draws
+        self.draws = None
+        """Each world's drawn options (``world.episode_draws``, ``envs.draws``), or None."""
+        if spec is not None and spec.any:
+            area = (cfg.area_width_m, cfg.area_height_m)
+            self.draws = EpisodeDraws(spec, n_worlds, area, cfg.grid_shape)
         self.dynamics = WorldDynamics(cfg, n_worlds) if cfg.dynamic else None
         """Moving targets, wind, failures (``envs.dynamics``); None in the paper's world."""
         self._wind = None if self.dynamics is None else self.dynamics.wind
@@ -160,14 +169,17 @@ class BatchedSearchWorld:
         # Three streams: dynamics draws have a fixed size per step (noise, misdetection),
         # layouts only happen at resets, localisation noise only at detections. Keeping them
         # apart means one policy's detections never shift another policy's noise.
-        # A fourth child seeds the options of envs.dynamics (the first three are unchanged).
+        # A fourth child seeds the options of envs.dynamics, a fifth the per-episode draws
+        # (envs.draws); a SeedSequence's first children do not depend on how many are spawned.
         seq = np.random.SeedSequence(seed)
-        dyn, layout, estimate, events = seq.spawn(4)
+        dyn, layout, estimate, events, draws = seq.spawn(5)
         self.rng = np.random.Generator(np.random.PCG64(dyn))
         self.layout_rng = np.random.Generator(np.random.PCG64(layout))
         self.estimate_rng = np.random.Generator(np.random.PCG64(estimate))
         if self.dynamics is not None:
             self.dynamics.seed(events)
+        if self.draws is not None:
+            self.draws.seed(draws)
 
     def _allocate(self) -> None:
         b, n, k = self.n_worlds, self.n_drones, self.n_targets
@@ -228,9 +240,28 @@ class BatchedSearchWorld:
         """
         return self._state(self, oracle)
 
+    @property
+    def prior_cells(self) -> np.ndarray | None:
+        """(B, cells) each world's drawn target prior per coverage cell, or None (not drawn)."""
+        return None if self.draws is None else self.draws.prior_cells
+
+    def target_prior(self, idx: np.ndarray) -> np.ndarray:
+        """(M, rows, cols) the target prior of the worlds ``idx`` in their current episodes.
+
+        Each world's drawn prior (``episode_draws.targets_prior``), else the config's
+        (``WorldConfig.prior_masses``: ``targets_prior``, or uniform) in every world.
+        """
+        rows, cols = self.cfg.grid_shape
+        cells = self.prior_cells
+        if cells is None:
+            return np.broadcast_to(self.cfg.prior_masses(), (len(idx), rows, cols)).copy()
+        return cells[idx].reshape(-1, rows, cols)
+
     def _reset_worlds(self, idx: np.ndarray) -> None:
         """Start a new episode in the worlds ``idx`` (an index array)."""
         cfg = self.cfg
+        if self.draws is not None:
+            self.draws.draw(idx)
         m, n = idx.size, self.n_drones
         w, h, margin = cfg.area_width_m, cfg.area_height_m, cfg.start_margin_m
         if cfg.start == "corner":
@@ -252,7 +283,13 @@ class BatchedSearchWorld:
         self.heading_cs[:, idx] = cs
         self.speed[idx] = 0.0
         self.operative[idx] = True
-        if self._targets_prior is None:  # uniform: the same draw as before priors existed
+        cells = self.prior_cells
+        if cells is not None:  # each world's own drawn prior
+            cols = cfg.grid_shape[1]
+            self.targets[idx] = sample_cells(
+                self.layout_rng, cells[idx], self.n_targets, (w, h), cols
+            )
+        elif self._targets_prior is None:  # uniform: the same draw as before priors existed
             size = (m, self.n_targets, 2)
             self.targets[idx] = self.layout_rng.uniform([0.0, 0.0], [w, h], size=size)
         else:

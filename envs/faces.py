@@ -9,6 +9,7 @@ import numpy as np
 
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import EPISODE_KEYS, N_ACTIONS, StepResult
+from dronesearch.envs.draws import ALL_DRAW_KEYS
 
 RENDER_MODES = ["rgb_array", "human"]
 RENDER_FPS = 10
@@ -98,8 +99,12 @@ def lost_info(res: StepResult, world: int | np.integer, drone: int) -> dict[str,
 
 
 def team_stats(episodes: Mapping[str, np.ndarray], row: int = 0) -> dict[str, Any]:
-    """Plain-Python team statistics of one ended episode (``envs.core.EPISODE_KEYS``)."""
-    return {key: episodes[key][row].item() for key in EPISODE_KEYS}
+    """Plain-Python team statistics of one ended episode (``envs.core.EPISODE_KEYS``).
+
+    With ``world.episode_draws``, the values drawn for it too (``envs.draws.DRAW_KEYS``).
+    """
+    keys = [*EPISODE_KEYS, *(k for k in ALL_DRAW_KEYS if k in episodes)]
+    return {key: episodes[key][row].item() for key in keys}
 
 
 T = TypeVar("T")

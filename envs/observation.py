@@ -47,7 +47,8 @@ keeps counting once the drone has swept every cell).
 world on the last step (``world.wind``: mean plus gust, m/s) / commanded speed, clipped; 0
 without wind.
 ``prior`` adds five values in [0, 1] from the target prior (``world.targets_prior``, uniform
-without one; ``envs.prior``) and this drone's own memory: ``prior_north``, ``prior_east``,
+without one; ``envs.prior``; with ``episode_draws.targets_prior`` the world's current drawn
+prior) and this drone's own memory: ``prior_north``, ``prior_east``,
 ``prior_south`` and ``prior_west``, the share of the prior mass of the cells it has not swept
 that lies in each quarter-plane around it (a cell is north if its centre is more north of the
 drone than east or west of it; 0 once nothing is left), and ``prior_unswept``, that mass
@@ -94,6 +95,10 @@ class WorldArrays(Protocol):
     """(B, N) steps since each drone's memory last gained a cell, if ``stagnation`` is on."""
     wind_mps: np.ndarray
     """(B, 2) the wind (east, north) of the last step, m/s."""
+
+    @property
+    def prior_cells(self) -> np.ndarray | None:
+        """(B, cells) each world's drawn target prior per cell (``episode_draws``), or None."""
 
 
 KINEMATICS: tuple[tuple[str, float, float], ...] = (
@@ -296,6 +301,9 @@ class ObservationBuilder:
                 cov = world.coverage[sel]
                 n_prior = len(PRIOR_FEATURES)
                 masses, centres = self.prior_masses, self.prior_centres
+                drawn = world.prior_cells  # each world's own prior (episode_draws)
+                if drawn is not None:
+                    masses = drawn[sel][:, None, :]
                 out[..., i : i + n_prior] = prior_features(masses, centres, cov, pos)
                 i += n_prior
         return out

@@ -227,6 +227,60 @@ def cell_masses(
     return np.asarray(masses / masses.sum())
 
 
+def hot_spot_cells(
+    centres: np.ndarray,
+    sigmas: np.ndarray,
+    weights: np.ndarray,
+    uniform: np.ndarray,
+    area_m: tuple[float, float],
+    grid: tuple[int, int],
+) -> np.ndarray:
+    """(M, rows, cols) cell masses of M hot-spot priors at once, each summing to 1.
+
+    :param centres: (M, K, 2) spot centres (east, north), metres, inside the area.
+    :param sigmas: (M, K) spot sigmas, metres.
+    :param weights: (M, K) each spot's share of the targets (0 for an unused spot).
+    :param uniform: (M,) the uniform share (each world's weights and this sum to 1).
+
+    The masses ``cell_masses`` gives for the same spots (each Gaussian truncated to the area
+    and renormalised), batched over worlds for the per-episode draws (``envs.draws``).
+    """
+    from scipy.special import ndtr  # the normal CDF, vectorized
+
+    (width, height), (rows, cols) = area_m, grid
+
+    def axis(centre: np.ndarray, side: float, n: int) -> np.ndarray:
+        edges = np.linspace(0.0, side, n + 1)
+        cdf = ndtr((edges - centre[..., None]) / sigmas[..., None])  # (M, K, n + 1)
+        return np.asarray(np.diff(cdf, axis=-1) / (cdf[..., -1:] - cdf[..., :1]))
+
+    py, px = axis(centres[..., 1], height, rows), axis(centres[..., 0], width, cols)
+    masses = np.einsum("mk,mkr,mkc->mrc", weights, py, px)
+    masses += (np.asarray(uniform) / (rows * cols))[:, None, None]
+    masses = np.maximum(masses, 0.0)
+    return np.asarray(masses / masses.sum(axis=(1, 2), keepdims=True))
+
+
+def sample_cells(
+    rng: np.random.Generator, masses: np.ndarray, n: int, area_m: tuple[float, float], cols: int
+) -> np.ndarray:
+    """(M, n, 2) positions drawn from each of M worlds' cell masses (M, cells), row-major.
+
+    ``TargetSampler``'s rule (a cell by its mass, then a uniform point in it) with a prior per
+    world: one draw of (M, n, 3) uniforms from ``rng``.
+    """
+    m, n_cells = masses.shape
+    rows = n_cells // cols
+    size = np.asarray(area_m)
+    cell_m = size / np.array([cols, rows])
+    cdf = np.cumsum(masses, axis=1)
+    u = rng.random((m, n, 3))
+    cell = np.count_nonzero(cdf[:, None, :] <= (u[..., 0] * cdf[:, -1:])[..., None], axis=-1)
+    cell = np.minimum(cell, n_cells - 1)
+    corner = np.stack([cell % cols, cell // cols], axis=-1) * cell_m
+    return np.asarray(np.minimum(corner + u[..., 1:] * cell_m, size))
+
+
 class TargetSampler:
     """Draws target positions from cell masses: a cell by its mass, then a uniform point in it.
 
@@ -264,7 +318,8 @@ def prior_features(
 ) -> np.ndarray:
     """The ``prior`` features (M, N, 5), float32.
 
-    :param masses: (cells,) the prior mass of each coverage cell (``cell_masses``, flattened).
+    :param masses: (cells,) the prior mass of each coverage cell (``cell_masses``, flattened),
+        or (M, 1, cells) each world's own (drawn priors, ``envs.draws``).
     :param centres: (cells, 2) the cells' centres, metres.
     :param coverage: (M, N, cells) each drone's own swept cells.
     :param pos: (M, N, 2) drone positions, metres.

@@ -45,7 +45,9 @@ class StepResult:
     """(B, N) drone failed in flight on this step (``world.failures``), or None if none did."""
     episodes: dict[str, np.ndarray] = field(default_factory=dict)
     """Statistics of the episodes that ended on this step, keyed by ``EPISODE_KEYS`` plus
-    ``world`` (their world index) and ``drone_returns`` (E, N); empty if none ended."""
+    ``world`` (their world index) and ``drone_returns`` (E, N), and with
+    ``world.episode_draws`` the values drawn for them (``envs.draws.DRAW_KEYS``); empty if
+    none ended."""
 
     @property
     def done(self) -> np.ndarray:
@@ -61,7 +63,8 @@ class StepResult:
 def episode_stats(world: Any, idx: np.ndarray) -> dict[str, np.ndarray]:
     """Statistics of the episodes of ``world``'s worlds ``idx`` so far (a ``BatchedSearchWorld``).
 
-    Keyed by ``EPISODE_KEYS`` plus ``world`` (the indices) and ``drone_returns`` (E, N).
+    Keyed by ``EPISODE_KEYS`` plus ``world`` (the indices) and ``drone_returns`` (E, N), and
+    the drawn values of each drawn section (``envs.draws.DRAW_KEYS``) with ``episode_draws``.
     """
     found = world.found[idx]
     n_found = found.sum(axis=1)
@@ -82,6 +85,7 @@ def episode_stats(world: Any, idx: np.ndarray) -> dict[str, np.ndarray]:
         if world.coverage is not None
         else np.full(idx.size, np.nan)
     )
+    draws = getattr(world, "draws", None)
     return {
         "world": idx,
         "team_return": world.team_return[idx].copy(),
@@ -94,4 +98,5 @@ def episode_stats(world: Any, idx: np.ndarray) -> dict[str, np.ndarray]:
         "failures": world.failures[idx].copy(),
         "localisation_error_end_m": loc_err_end,
         "drone_returns": world.drone_returns[idx].copy(),
+        **({} if draws is None else draws.stats(idx)),
     }

@@ -55,7 +55,8 @@ from dronesearch.envs.faces import lost_info
 from dronesearch.envs.vec_slots import call_world_method, get_world_attr, set_world_attr
 
 TeammatePolicy = Callable[[np.ndarray, np.ndarray], np.ndarray]
-"""A policy driving one drone in every world: (obs (B, D), episode_start (B,)) -> actions (B,)."""
+"""A policy driving one drone in every world: (obs (B, D), episode_start (B,)) -> actions (B,).
+One with a ``bind_world(world)`` method is given the batched world (it reads its prior)."""
 
 
 def drone_spaces(world: BatchedSearchWorld) -> tuple[spaces.Box, spaces.Discrete]:
@@ -97,6 +98,7 @@ class LockstepWorld:
                 f"teammates {sorted(self.teammates)}, uncontrolled {sorted(missing)}"
             )
         self.obs = world.reset()
+        self._bind_teammates()
         self.episode_start = np.ones(world.n_worlds, dtype=bool)
         self.last: StepResult | None = None
         self._pending: dict[int, np.ndarray] = {}
@@ -223,6 +225,14 @@ class LockstepWorld:
             view.load_state_dict(vs)
         if state["teammates"] is not None:
             self.teammates = pickle.loads(state["teammates"])
+            self._bind_teammates()
+
+    def _bind_teammates(self) -> None:
+        """Give the world to every teammate that reads it (``TeammatePolicy``)."""
+        for policy in self.teammates.values():
+            bind = getattr(policy, "bind_world", None)
+            if callable(bind):
+                bind(self.world)
 
     def reset_for(self, generation: int) -> int:
         """Reset all worlds unless another view already did in this round; returns the round.

@@ -31,6 +31,7 @@ RUN_WORLD_OPTIONS = (
     "world.wind",
     "world.failures",
     "world.targets_prior",
+    "world.episode_draws",
 )
 """The sections ``--set`` may change when a trained run is evaluated (``evaluate_run``): the
 dynamics beyond the paper and where targets are likely, which leave the team's observation

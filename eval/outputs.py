@@ -18,10 +18,12 @@ import numpy as np
 from dronesearch.agents.baselines import RENAMED, with_current_keys
 from dronesearch.envs.config import WorldConfig
 from dronesearch.envs.core import EPISODE_KEYS
+from dronesearch.envs.draws import ALL_DRAW_KEYS
 from dronesearch.experiment import records, rundir
 
 CSV_COLUMNS = ("policy", "episode", *EPISODE_KEYS)
-"""The first columns of ``episodes.csv``; one ``drone_{i}_return`` column per drone follows."""
+"""The first columns of ``episodes.csv``; one ``drone_{i}_return`` column per drone follows,
+then, in a world with ``episode_draws``, one column per value drawn (``envs.draws.DRAW_KEYS``)."""
 
 
 def write_outputs(
@@ -44,10 +46,15 @@ def write_outputs(
 def write_episodes_csv(
     path: Path, per_episode: dict[str, dict[str, np.ndarray]], n_drones: int
 ) -> None:
-    """One row per policy and episode: ``CSV_COLUMNS`` then each drone's return (NaN empty)."""
+    """One row per policy and episode: ``CSV_COLUMNS``, each drone's return (NaN empty).
+
+    Then the values drawn for the episode, if any (``episode_draws``; 6 significant digits).
+    """
+    drawn = [k for k in ALL_DRAW_KEYS if any(k in ep for ep in per_episode.values())]
     with path.open("w", newline="") as f:
         writer = csv.writer(f)
-        writer.writerow([*CSV_COLUMNS, *(f"drone_{i}_return" for i in range(n_drones))])
+        returns = [f"drone_{i}_return" for i in range(n_drones)]
+        writer.writerow([*CSV_COLUMNS, *returns, *drawn])
         for name, ep in per_episode.items():
             for k in range(ep["team_return"].size):
                 row: list[Any] = [name, int(ep["episode"][k])]
@@ -55,6 +62,7 @@ def write_episodes_csv(
                     v = ep[key][k].item()
                     row.append("" if isinstance(v, float) and np.isnan(v) else _fmt(v))
                 row += [_fmt(float(r)) for r in ep["drone_returns"][k]]
+                row += [f"{ep[key][k].item():.6g}" if key in ep else "" for key in drawn]
                 writer.writerow(row)
 
 

@@ -308,6 +308,21 @@ BEYOND = [  # braces doubled: the rows go through str.format
         "unknown policy 'prior_lawnmover'",
     ),
 ]
+DRAW = "world.episode_draws."  # per-episode draws (envs/draws.py)
+BEYOND += [
+    (f"draw-{name}", ["train", SMOKE, *(x for k in sets for x in ("--set", k))], needle)
+    for name, sets, needle in [
+        ("order", [f"{DRAW}failures.probability_per_step=[0.5, 0.1]"], "low 0.5 is above high"),
+        ("bounds", [f"{DRAW}failures.probability_per_step=[0, 1.5]"], "lie in [0, 1]"),
+        ("pair", [f"{DRAW}wind.speed_mps=0.3"], "speed_mps: 0.3 is not allowed: a range"),
+        ("speed", [f"{DRAW}targets_motion.speed_mps=[0, 0.2]"], "must lie in (0, 100]"),
+        ("static", [f"{DRAW}targets_motion={{{{models: [static], speed_mps: [1, 2]}}}}"],
+         "static is not drawn as a model (allowed: random_walk, bounce)"),
+        ("key", [f"{DRAW}wnd.speed_mps=[0, 1]"], "did you mean 'wind'"),
+        ("fixed", ["world.wind.velocity_mps=[0.3, 0]", f"{DRAW}wind.speed_mps=[0, 0.3]"],
+         "world: wind.velocity_mps = [0.3, 0.0], and episode_draws.wind draws it per episode"),
+    ]
+]  # fmt: skip
 CASES += BEYOND
 
 # A Ray address is checked before Ray starts: no cluster, no traceback (skipped without Ray).

@@ -59,3 +59,32 @@ def test_invariants_hold_over_random_action_sequences(actions, seed, start):
         assert np.all(r.terminated & r.truncated == 0)
         assert np.all(w.t <= cfg.max_steps)
         found_before = w.found.copy()
+
+
+DRAWS = {
+    "failures": {"probability_per_step": [0.0, 0.05], "off_share": 0.3},
+    "wind": {"speed_mps": [0.0, 3.0], "gust_ratio": [0.0, 1.0], "off_share": 0.3},
+    "targets_motion": {"speed_mps": [0.1, 2.0], "off_share": 0.3},
+    "targets_prior": {"hot_spots": [1, 4], "sigma_m": [0.5, 5.0], "mass_in_spots": [0, 1]},
+}
+FEATURES = ["paper", "time", "coverage", "frontier", "wind", "prior"]
+DRAWN = WorldConfig(
+    **{**CFG.model_dump(exclude={"observation"}), "episode_draws": DRAWS},
+    observation={**CFG.observation.model_dump(), "features": FEATURES},
+)
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(actions=joint_actions, seed=st.integers(0, 2**16))
+def test_bounds_hold_in_worlds_drawn_per_episode(actions, seed):
+    w = BatchedSearchWorld(DRAWN, B, seed=seed)
+    obs = w.reset(seed=seed)
+    assert np.all((obs >= w.obs_low) & (obs <= w.obs_high))
+    for a in actions:
+        r = w.step(np.array(a))
+        for o in (r.obs, r.final_obs):
+            assert np.all(np.isfinite(o)) and np.all((o >= w.obs_low) & (o <= w.obs_high))
+        inside = (w.pos >= 0).all(-1) & (w.pos <= [DRAWN.area_width_m, DRAWN.area_height_m]).all(-1)
+        assert np.all(inside[w.operative])
+        assert np.all((w.targets >= 0) & (w.targets <= [20.0, 15.0]))
+        assert w.prior_cells is not None and np.allclose(w.prior_cells.sum(axis=1), 1.0)

@@ -146,7 +146,7 @@ def render_world(
             if len(trail) > 1:
                 points = [px(float(x), float(y)) for x, y in trail[:, k]]
                 draw.line(points, fill=TRAIL, width=max(1, round(unit / 3)))
-    if cfg.wind.enabled:
+    if world.dynamics is not None and world.dynamics.wind is not None:  # set or drawn
         _wind(draw, world.wind_mps[index], px(cfg.area_width_m, cfg.area_height_m), s, unit)
 
     target_r = max(3.0, unit)
