@@ -20,6 +20,8 @@ FIG5 = f"{RESULTS}/fig5-training"
 FIG7 = f"{RESULTS}/fig7-team-size"
 FIG8 = f"{RESULTS}/fig8-targets"
 FIVE_SEEDS = ["--seeds", "0", "1", "2", "3", "4"]
+THREE_SEEDS = ["--seeds", "0", "1", "2"]
+FAST_FIG5 = f"../../fast.yaml={FIG5}/summary.csv"
 WARMUP = "learner.learning_rate_warmup_fraction"
 COMMANDS: dict[str, tuple[str, list[str], int]] = {
     "Fig. 5, greedy": ("fig5-training.md", [f"{FIG5}/summary.csv", WARMUP, *FIVE_SEEDS], 1),
@@ -78,8 +80,8 @@ COMMANDS: dict[str, tuple[str, list[str], int]] = {
     ),
     "what makes it learn": (
         "what-makes-it-learn.md",
-        [f"{RESULTS}/what-makes-it-learn/summary.csv", "base", *FIVE_SEEDS],
-        6,
+        [f"{RESULTS}/what-makes-it-learn/summary.csv", "base", *THREE_SEEDS, "--extra", FAST_FIG5],
+        7,
     ),
     "parameter sharing": (
         "parameter-sharing.md",
