@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from dronesearch.agents.team import actions_from_logits, child_rng
+from dronesearch.agents.team import DroneGroupTeam, actions_from_logits
 from dronesearch.envs.config import WorldConfig
 
 __all__ = ["ENV_NAME", "SHARING", "RLlibTeam", "policy_mapping", "ppo_config"]
@@ -95,7 +95,7 @@ def ppo_config(
     )
 
 
-class RLlibTeam:
+class RLlibTeam(DroneGroupTeam):
     """Drones driven by RLlib ``RLModule`` objects, one per drone (the same object for shared).
 
     :param modules: drone i's module at index i; pass one module N times for a shared policy
@@ -104,16 +104,8 @@ class RLlibTeam:
     """
 
     def __init__(self, modules: Sequence[Any], seed: int = 0) -> None:
-        if not modules:
-            raise ValueError("RLlibTeam needs at least one module")
         self.modules = list(modules)
-        self.n_drones = len(self.modules)
-        self.seed = seed
-        self.rng = child_rng(seed, 0)
-        groups: dict[int, list[int]] = {}
-        for i, module in enumerate(self.modules):
-            groups.setdefault(id(module), []).append(i)
-        self._groups = [(self.modules[idx[0]], idx) for idx in groups.values()]
+        super().__init__(self.modules, seed)
 
     @classmethod
     def from_algorithm(
@@ -130,25 +122,12 @@ class RLlibTeam:
         mapping = policy_mapping(sharing)
         return cls([algo.get_module(mapping(f"drone_{i}")) for i in range(n_drones)], seed=seed)
 
-    def reseed(self, key: int) -> None:
-        """Restart the sampling generator from (seed, key)."""
-        self.rng = child_rng(self.seed, key)
-
-    def act(
-        self, obs: np.ndarray, episode_start: np.ndarray, deterministic: bool = True
-    ) -> np.ndarray:
-        """Actions (B, N) int64 for observations (B, N, D), every drone on its own."""
+    def _group_actions(self, module: Any, obs: np.ndarray, deterministic: bool) -> np.ndarray:
+        """One module's actions on its drones' stacked observations: argmax or a sample."""
         import torch
         from ray.rllib.core.columns import Columns
 
-        b, n = obs.shape[:2]
-        actions = np.zeros((b, n), dtype=np.int64)
-        for module, idx in self._groups:
-            flat = obs[:, idx].reshape(b * len(idx), *obs.shape[2:])
-            with torch.no_grad():
-                out = module.forward_inference({Columns.OBS: torch.from_numpy(flat).float()})
-            logits = out[Columns.ACTION_DIST_INPUTS].cpu().numpy()
-            actions[:, idx] = actions_from_logits(logits, self.rng, deterministic).reshape(
-                b, len(idx)
-            )
-        return actions
+        with torch.no_grad():
+            out = module.forward_inference({Columns.OBS: torch.from_numpy(obs).float()})
+        logits = out[Columns.ACTION_DIST_INPUTS].cpu().numpy()
+        return actions_from_logits(logits, self.rng, deterministic)

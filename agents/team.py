@@ -79,7 +79,48 @@ def actions_from_logits(
     return np.minimum((u > cdf).sum(axis=1), probs.shape[1] - 1).astype(np.int64)
 
 
-class LearnedTeam:
+class DroneGroupTeam:
+    """A team of per-drone networks, some shared: each runs once per step on its drones.
+
+    The common part of ``LearnedTeam`` and ``agents.rllib_team.RLlibTeam``: ``members[i]`` is
+    drone i's network (the same object for drones that share one); ``act`` stacks the
+    observations of each network's drones and asks ``_group_actions`` for their actions, with
+    the team's own generator for sampled actions (``reseed``).
+    """
+
+    def __init__(self, members: Sequence[Any], seed: int = 0) -> None:
+        if not members:
+            raise ValueError(f"{type(self).__name__} needs at least one policy")
+        self.n_drones = len(members)
+        self.seed = seed
+        self.rng = child_rng(seed, 0)
+        groups: dict[int, list[int]] = {}
+        for i, member in enumerate(members):
+            groups.setdefault(id(member), []).append(i)
+        self._groups = [(members[idx[0]], idx) for idx in groups.values()]
+
+    def reseed(self, key: int) -> None:
+        """Restart the sampling generator from (seed, key)."""
+        self.rng = child_rng(self.seed, key)
+
+    def act(
+        self, obs: np.ndarray, episode_start: np.ndarray, deterministic: bool = True
+    ) -> np.ndarray:
+        """Actions (B, N) of every drone; greedy (mode) or sampled from the policy."""
+        b, n = obs.shape[:2]
+        actions = np.zeros((b, n), dtype=np.int64)
+        for member, idx in self._groups:
+            flat = obs[:, idx].reshape(b * len(idx), *obs.shape[2:])
+            out = self._group_actions(member, flat, deterministic)
+            actions[:, idx] = out.reshape(b, len(idx))
+        return actions
+
+    def _group_actions(self, member: Any, obs: np.ndarray, deterministic: bool) -> np.ndarray:
+        """Actions (M,) of one network on the stacked observations (M, D) of its drones."""
+        raise NotImplementedError
+
+
+class LearnedTeam(DroneGroupTeam):
     """Per-drone SB3 policies acting greedily or by sampling.
 
     :param policies: one ``BasePolicy`` (or SB3 model, whose ``.policy`` is used) per drone;
@@ -92,20 +133,12 @@ class LearnedTeam:
     def __init__(self, policies: Sequence[BasePolicy | BaseAlgorithm], seed: int = 0) -> None:
         from stable_baselines3.common.base_class import BaseAlgorithm
 
-        if not policies:
-            raise ValueError("LearnedTeam needs at least one policy")
         self.policies: list[BasePolicy] = [
             p.policy if isinstance(p, BaseAlgorithm) else p for p in policies
         ]
-        self.n_drones = len(self.policies)
-        self.seed = seed
-        self.rng = child_rng(seed, 0)
-        groups: dict[int, list[int]] = {}
+        super().__init__(self.policies, seed)
         for p in self.policies:
             p.set_training_mode(False)  # evaluation mode (no dropout / batch-norm updates)
-        for i, p in enumerate(self.policies):
-            groups.setdefault(id(p), []).append(i)
-        self._groups = [(self.policies[idx[0]], idx) for idx in groups.values()]
 
     @property
     def obs_shape(self) -> tuple[int, ...]:
@@ -118,25 +151,7 @@ class LearnedTeam:
         """Observation shape of every drone's policy."""
         return [tuple(p.observation_space.shape or ()) for p in self.policies]
 
-    def reseed(self, key: int) -> None:
-        """Restart the sampling generator from (seed, key)."""
-        self.rng = child_rng(self.seed, key)
-
-    def act(
-        self, obs: np.ndarray, episode_start: np.ndarray, deterministic: bool = True
-    ) -> np.ndarray:
-        """Actions (B, N) of every drone; greedy (mode) or sampled from the policy."""
-        b, n = obs.shape[:2]
-        actions = np.zeros((b, n), dtype=np.int64)
-        for policy, idx in self._groups:
-            flat = obs[:, idx].reshape(b * len(idx), *obs.shape[2:])
-            out = self._group_actions(policy, flat, deterministic)
-            actions[:, idx] = out.reshape(b, len(idx))
-        return actions
-
-    def _group_actions(
-        self, policy: BasePolicy, obs: np.ndarray, deterministic: bool
-    ) -> np.ndarray:
+    def _group_actions(self, policy: Any, obs: np.ndarray, deterministic: bool) -> np.ndarray:
         import torch
         from stable_baselines3.common.distributions import CategoricalDistribution
         from stable_baselines3.common.policies import ActorCriticPolicy
